@@ -1,0 +1,8 @@
+find_package(benchmark REQUIRED)
+file(GLOB VELA_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(VELA_BENCH_SOURCES)
+  add_executable(vela_bench ${VELA_BENCH_SOURCES})
+  target_include_directories(vela_bench PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(vela_bench PRIVATE VELA_DEFAULT_DATA_DIR="${VELA_DEFAULT_DATA_DIR}")
+  target_link_libraries(vela_bench PRIVATE vela vela_flags benchmark::benchmark)
+endif()

@@ -1,0 +1,38 @@
+// vela/compress.h — offline compression: RawClip -> CompressedClip within an error bound.
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "vela/compressed_clip.h"
+#include "vela/error_metric.h"
+#include "vela/raw_clip.h"
+
+namespace vela {
+
+struct CompressSettings {
+  Codec codec = Codec::velocity_chained;
+  Variant variant = Variant::slerp180_poly7;  // the run-time decoder the error is measured through
+  double error = 0.01;   // max object-space virtual-vertex error, clip units
+  double shell = 3.0;    // virtual-vertex distance; 0 uses each joint's vertex_distance
+  // velocity_chained: store a full pose at least every `anchor_keys` keys and
+  // every `anchor_seconds` seconds (bounds seek cost).
+  uint32_t anchor_keys = 16;
+  double anchor_seconds = 1.0;
+};
+
+struct CompressResult {
+  CompressedClip clip;
+  ErrorReport error;      // measured through the run-time decoder, against the source
+  uint64_t raw_bytes = 0;         // joints × samples × 40 (ACL's convention)
+  uint64_t compressed_bytes = 0;  // everything sampling needs but names and parents
+  double seconds = 0;             // wall time of compression
+};
+
+// Throws vela::Error (naming the clip) if the guarantee cannot be met.
+CompressResult compress(const RawClip& source, const CompressSettings& settings);
+
+// Bytes a clip needs to be sampled, as `compressed_bytes` above counts them.
+uint64_t compressed_size(const CompressedClip& clip);
+
+}  // namespace vela

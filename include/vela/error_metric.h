@@ -1,0 +1,40 @@
+// vela/error_metric.h — ACL's object-space virtual-vertex error.
+//
+// For a joint at a time, three virtual vertices at distance d along the joint's
+// local x, y and z axes are transformed to object space with the source pose and
+// with the lossy pose; the joint's error is the largest distance between
+// matching vertices. d is the joint's vertex_distance, or a shell distance that
+// overrides it. A clip's error is the maximum over all joints and all source
+// samples. Units are the clip's (centimetres for the ACL/CMU clips).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "vela/raw_clip.h"
+
+namespace vela {
+
+// Error of one joint given both object-space transforms.
+double vertex_error(const Transformd& source_object, const Transformd& lossy_object, double distance);
+
+struct ErrorReport {
+  double max_error = 0.0;
+  double mean_error = 0.0;  // mean over joints × samples
+  int32_t worst_joint = -1;
+  uint32_t worst_sample = 0;
+  double worst_time = 0.0;
+  std::vector<double> per_joint_max;  // one per joint
+};
+
+// A lossy decoder: writes the local pose of every joint at `time`.
+using PoseSampler = std::function<void(double time, std::span<Transformd> local_out)>;
+
+// Measures `lossy` against `source` at every source sample. `shell` > 0
+// overrides every joint's vertex_distance.
+ErrorReport measure_error(const RawClip& source, const PoseSampler& lossy, double shell = 0.0);
+
+}  // namespace vela

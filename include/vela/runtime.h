@@ -1,0 +1,77 @@
+// vela/runtime.h — sampling whole skeletons from a CompressedClip at run time.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+
+#include "vela/compressed_clip.h"
+#include "vela/math.h"
+
+namespace vela {
+
+enum class Isa : uint8_t { scalar = 0, sse2 = 1, sse41 = 2, avx2 = 3, avx512 = 4 };
+
+const char* isa_name(Isa isa);
+Isa parse_isa(const std::string& name);  // throws vela::Error listing the names
+bool isa_supported(Isa isa);             // CPU and OS (XGETBV) both support it
+Isa best_isa();                          // widest supported
+// The ISA used when none is asked for: $VELA_ISA if set (an unsupported or unknown
+// value throws vela::Error saying so), else best_isa().
+Isa default_isa();
+size_t isa_width(Isa isa);  // joints per step: 1, 4, 4, 8, 16
+
+// Structure-of-arrays output: one stream per component, each with room for at
+// least `capacity` joints (pad to a multiple of 16 to let kernels write whole blocks).
+struct PoseSoA {
+  float* rotation[4] = {};  // x, y, z, w
+  float* translation[3] = {};
+  float* scale[3] = {};
+  size_t capacity = 0;
+};
+
+// Per-instance playback state: each joint's current key segment and its cached
+// constants. Create once per playing instance; sampling never allocates.
+class Context {
+ public:
+  // Binds to `clip` (which must outlive the context), decodes with `variant`
+  // (default: the one the clip was compressed for) on `isa` (default: default_isa()).
+  explicit Context(const CompressedClip& clip);
+  Context(const CompressedClip& clip, Variant variant, Isa isa);
+  ~Context();
+  Context(Context&&) noexcept;
+  Context& operator=(Context&&) noexcept;
+
+  Variant variant() const;
+  Isa isa() const;
+  const CompressedClip& clip() const;
+  // Forgets cached segments (the next sample refreshes every joint).
+  void reset();
+
+  struct State;
+  State& state() { return *state_; }
+
+ private:
+  std::unique_ptr<State> state_;
+};
+
+// Local pose of every joint at `time` seconds (clamped to the clip).
+void sample(Context& context, double time, const PoseSoA& out);
+void sample(Context& context, double time, std::span<Transformf> out);
+
+// Many instances at once (a crowd), optionally over `threads` worker threads;
+// results are identical to sampling each alone.
+struct Instance {
+  Context* context = nullptr;
+  double time = 0;
+  std::span<Transformf> out;
+};
+void sample_batch(std::span<const Instance> instances, unsigned threads = 1);
+
+// Scalar reference in double precision: the exact motion model of the clip's
+// codec (no approximations), for validation.
+void sample_reference(const CompressedClip& clip, double time, std::span<Transformd> out);
+
+}  // namespace vela

@@ -1,0 +1,43 @@
+// vela/segment.h — the values one key segment contributes at run time.
+//
+// Between two keys of a track, the runtime needs only a handful of numbers: the
+// codec's decoder (src/codec/*) produces them once per key crossing, the kernels
+// (simd/*) evaluate them every frame. Times inside a segment are measured in
+// frames (source samples) from `frame0`: u = t·sample_rate − frame0, in
+// [0, frame1 − frame0].
+#pragma once
+
+#include <cstdint>
+
+#include "vela/math.h"
+
+namespace vela {
+
+struct RotationSegment {
+  uint32_t key = 0;     // index of the key that starts the segment, within the track
+  uint32_t frame0 = 0;  // the segment covers frames [frame0, frame1)
+  uint32_t frame1 = 0;  // (for a constant or bind track: frame1 = UINT32_MAX)
+  Quatd q;              // velocity*/keyframe: pose at frame0; constant: the value
+  Vec3d axis{1, 0, 0};  // velocity*: unit rotation axis (in the key's local frame)
+  double speed = 0;     // velocity*: radians per frame, speed·(frame1−frame0) ≤ π
+  Vec3d v0;             // expmap: rotation vector at frame0
+  Vec3d delta;          // expmap: change of the rotation vector per frame
+  Quatd q1;             // keyframe: pose at frame1 (aligned with q)
+};
+
+struct VectorSegment {  // translations and scales
+  uint32_t key = 0;
+  uint32_t frame0 = 0;
+  uint32_t frame1 = 0;
+  Vec3d value;     // at frame0
+  Vec3d velocity;  // change per frame
+};
+
+// The exact motion models in double precision: the reference every runtime path
+// is measured against.
+Quatd evaluate_velocity(const RotationSegment& s, double u);   // q ⊗ quat(axis, speed·u)
+Quatd evaluate_expmap(const RotationSegment& s, double u);     // exp(v0 + u·delta)
+Quatd evaluate_keyframe(const RotationSegment& s, double u);   // nlerp(q, q1, u/(frame1−frame0))
+Vec3d evaluate_vector(const VectorSegment& s, double u);       // value + u·velocity
+
+}  // namespace vela
