@@ -6,7 +6,7 @@ include(GoogleTest)
 file(GLOB VELA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 foreach(test_source ${VELA_TEST_SOURCES})
   get_filename_component(test_name ${test_source} NAME_WE)
-  add_executable(${test_name} ${test_source} test_data.cpp)
+  add_executable(${test_name} ${test_source} data_dir.cpp)
   target_include_directories(${test_name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src
                              ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${test_name} PRIVATE VELA_DEFAULT_DATA_DIR="${VELA_DEFAULT_DATA_DIR}"

@@ -1,4 +1,4 @@
-#include "test_data.h"
+#include "data_dir.h"
 
 #include <algorithm>
 #include <cstdlib>
