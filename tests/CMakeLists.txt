@@ -12,6 +12,11 @@ foreach(test_source ${VELA_TEST_SOURCES})
   target_compile_definitions(${test_name} PRIVATE VELA_DEFAULT_DATA_DIR="${VELA_DEFAULT_DATA_DIR}"
                              VELA_CLI_PATH="$<TARGET_FILE:vela_cli>")
   target_link_libraries(${test_name} PRIVATE vela vela_flags GTest::gtest_main)
-  add_dependencies(${test_name} vela_cli)
+  # Tests that run the tool (they name VELA_CLI_PATH) need it built first.
+  file(READ ${test_source} test_text)
+  string(FIND "${test_text}" "VELA_CLI_PATH" uses_cli)
+  if(NOT uses_cli EQUAL -1)
+    add_dependencies(${test_name} vela_cli)
+  endif()
   gtest_discover_tests(${test_name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endforeach()

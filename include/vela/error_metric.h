@@ -37,4 +37,28 @@ using PoseSampler = std::function<void(double time, std::span<Transformd> local_
 // overrides every joint's vertex_distance.
 ErrorReport measure_error(const RawClip& source, const PoseSampler& lossy, double shell = 0.0);
 
+// The same measurement, for callers that measure one source many times (the
+// compressor's search): source object poses and distances are computed once, and
+// the lossy pose buffers are reused, so measure() allocates only its report.
+// Keeps a reference to `source`, which must outlive it.
+class ErrorEvaluator {
+ public:
+  explicit ErrorEvaluator(const RawClip& source, double shell = 0.0);
+  ErrorReport measure(const PoseSampler& lossy);
+  // Error of every joint at source sample `sample` for the lossy local pose
+  // `lossy_local` (num_joints values); writes num_joints errors to `per_joint`.
+  void measure_sample(uint32_t sample, std::span<const Transformd> lossy_local, std::span<double> per_joint);
+
+  const RawClip& source() const { return source_; }
+  // Object-space source pose at `sample`.
+  std::span<const Transformd> source_object(uint32_t sample) const;
+
+ private:
+  const RawClip& source_;
+  std::vector<double> distances_;            // per joint
+  std::vector<Transformd> source_object_;    // samples × joints
+  std::vector<Transformd> lossy_local_, lossy_object_;
+  std::vector<double> sample_errors_;
+};
+
 }  // namespace vela
