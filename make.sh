@@ -8,7 +8,7 @@ cd "$(dirname "$0")"
 ROOT=$(pwd)
 JOBS=$(nproc 2>/dev/null || echo 2)
 
-PACKAGES=(cmake make g++ clang libxsimd-dev libgtest-dev libgmock-dev libbenchmark-dev)
+PACKAGES=(cmake make g++ clang libclang-rt-14-dev libxsimd-dev libgtest-dev libgmock-dev libbenchmark-dev)
 
 install_missing_packages() {
   local missing=()
