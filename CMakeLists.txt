@@ -40,6 +40,13 @@ endif()
 if(VELA_PROFILE)
   target_compile_options(vela_flags INTERFACE -g -fno-omit-frame-pointer)
 endif()
+if(VELA_BUILD_FUZZ)
+  # Coverage for libFuzzer and sanitizers in the library; fuzz/ links the fuzzer runtime.
+  # UB aborts instead of printing and going on, so that libFuzzer reports it.
+  target_compile_options(vela_flags INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
+  target_link_options(vela_flags INTERFACE -fsanitize=address,undefined)
+endif()
 
 # ---- the library ------------------------------------------------------------
 file(GLOB VELA_SOURCES CONFIGURE_DEPENDS

@@ -1,11 +1,11 @@
 // Property tests of vela/math.h on random inputs (fixed seeds).
-#include "vela/math.h"
-
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <numbers>
 #include <random>
+
+#include "vela/math.h"
 
 namespace vela {
 namespace {
@@ -24,7 +24,9 @@ struct Random {
     std::normal_distribution<double> n;
     return normalize(Quatd{n(engine), n(engine), n(engine), n(engine)});
   }
-  Vec3d vector(double extent) { return {uniform(-extent, extent), uniform(-extent, extent), uniform(-extent, extent)}; }
+  Vec3d vector(double extent) {
+    return {uniform(-extent, extent), uniform(-extent, extent), uniform(-extent, extent)};
+  }
 };
 
 // Same rotation, whichever sign of the double cover.
@@ -114,7 +116,9 @@ TEST(Math, AxisAngleRoundTrip) {
     double angle2 = 0;
     to_axis_angle(q, axis2, angle2);
     EXPECT_NEAR(angle2, angle, 1e-12);
-    if (angle > 1e-6 && angle < kPi - 1e-6) EXPECT_LT(distance(axis2, axis), 1e-9);
+    if (angle > 1e-6 && angle < kPi - 1e-6) {
+      EXPECT_LT(distance(axis2, axis), 1e-9);
+    }
     EXPECT_LT(rotation_distance(from_axis_angle(axis2, angle2), q), 1e-14);
     // -q is the same rotation: to_axis_angle folds the cover.
     to_axis_angle(-q, axis2, angle2);
@@ -146,10 +150,18 @@ TEST(Math, ExpLogRoundTrip) {
   for (int i = 0; i < 20000; ++i) {
     double angle;
     switch (i % 4) {
-      case 0: angle = rng.uniform(0.0, kPi); break;
-      case 1: angle = std::pow(10.0, rng.uniform(-12.0, -3.0)); break;         // near 0
-      case 2: angle = kPi - std::pow(10.0, rng.uniform(-9.0, -2.0)); break;     // near π
-      default: angle = (i % 8 == 3) ? 0.0 : kPi; break;                          // exactly
+      case 0:
+        angle = rng.uniform(0.0, kPi);
+        break;
+      case 1:
+        angle = std::pow(10.0, rng.uniform(-12.0, -3.0));
+        break;  // near 0
+      case 2:
+        angle = kPi - std::pow(10.0, rng.uniform(-9.0, -2.0));
+        break;  // near π
+      default:
+        angle = (i % 8 == 3) ? 0.0 : kPi;
+        break;  // exactly
     }
     const Vec3d v = rng.unit_vector() * angle;
     const Quatd q = quat_exp(v);
@@ -193,44 +205,77 @@ TEST(Math, ExpLogFloatRoundTrip) {
   }
 }
 
-// Along a track of slowly varying rotations, given as q and -q alternately, the
-// continuous log never jumps and always reproduces the rotation.
-TEST(Math, LogContinuousIgnoresDoubleCover) {
+// A smooth curve v(t) of rotation vectors reaching well past |v| = π, given to
+// quat_log_continuous as exp(v) and -exp(v) alternately: the continuous log must
+// give back the curve itself (no jump of 2π at θ = π, no flip with the sign).
+TEST(Math, LogContinuousRecoversCurveAcrossDoubleCoverAndPi) {
   Random rng(9);
   for (int track = 0; track < 20; ++track) {
-    Quatd q = rng.rotation();
-    const Vec3d drift_axis = rng.unit_vector();
-    Vec3d previous = quat_log(q);
-    for (int i = 0; i < 500; ++i) {
-      q = normalize(q * quat_exp(drift_axis * 0.05 + rng.vector(0.02)));
-      const Quatd given = (i % 2) ? -q : q;
-      const Vec3d v = quat_log_continuous(given, previous);
-      ASSERT_LT(distance(v, previous), 0.2) << "track " << track << " step " << i;
+    const Vec3d a = rng.unit_vector(), b = rng.unit_vector();
+    const double phase = rng.uniform(0.0, 2 * kPi), radius_max = rng.uniform(3.5, 6.0);
+    auto curve = [&](double t) {
+      const Vec3d direction = normalize(a * std::cos(t + phase) + b * std::sin(1.3 * t));
+      const double radius = 0.2 + radius_max * (0.5 - 0.5 * std::cos(t));
+      return direction * radius;
+    };
+    Vec3d previous = quat_log(quat_exp(curve(0.0)));
+    double largest = 0;
+    for (int i = 1; i <= 2000; ++i) {
+      const double t = i * 0.005;
+      const Vec3d truth = curve(t);
+      const Quatd q = quat_exp(truth);
+      const Vec3d v = quat_log_continuous((i % 2) ? -q : q, previous);
+      ASSERT_LT(distance(v, truth), 1e-9) << "track " << track << " step " << i << " |v| " << length(truth);
       ASSERT_LT(rotation_distance(quat_exp(v), q), 1e-12);
+      largest = std::max(largest, length(v));
       previous = v;
     }
+    EXPECT_GT(largest, 3.5);  // the curve did cross θ = π
   }
 }
 
-// Spinning a joint through several full turns crosses θ = π (and 2π, 3π...): the
-// continuous log keeps growing smoothly along the axis.
-TEST(Math, LogContinuousCrossesPi) {
+// Spinning a joint through five full turns about one axis, at varying speed and
+// with an arbitrary phase and sign: consecutive logs stay close, the vector keeps
+// growing along the axis instead of wrapping, and exp(log) is the rotation.
+TEST(Math, LogContinuousFollowsSeveralFullTurns) {
   Random rng(10);
   for (int track = 0; track < 20; ++track) {
     const Vec3d axis = rng.unit_vector();
-    const Quatd offset = quat_exp(rng.vector(0.01));  // a slight wobble off the spin axis
-    const double step = rng.uniform(0.02, 0.3);
-    Vec3d previous{0, 0, 0};
-    double angle = 0;
-    for (int i = 0; angle < 5 * 2 * kPi; ++i, angle += step) {
-      const Quatd q = (i % 3 == 1) ? -(from_axis_angle(axis, angle) * offset) : from_axis_angle(axis, angle) * offset;
+    const double phase = rng.uniform(-0.5, 0.5);
+    const double step = rng.uniform(0.02, 0.4);
+    Vec3d previous = quat_log(from_axis_angle(axis, phase));
+    int i = 0;
+    for (double angle = phase + step; angle < 10 * kPi;
+         angle += step * (1.0 + 0.5 * std::sin(i * 0.1)), ++i) {
+      const Quatd q = (i % 3 == 1) ? -from_axis_angle(axis, angle) : from_axis_angle(axis, angle);
       const Vec3d v = quat_log_continuous(q, previous);
-      if (i > 0) ASSERT_LT(distance(v, previous), step + 0.03) << "track " << track << " angle " << angle;
+      ASSERT_LT(distance(v, previous), 1.5 * step + 1e-9) << "track " << track << " angle " << angle;
+      ASSERT_LT(distance(v, axis * angle), 1e-9 * (1 + angle)) << "track " << track << " angle " << angle;
       ASSERT_LT(rotation_distance(quat_exp(v), q), 1e-12);
       previous = v;
     }
-    // After five turns the vector has kept growing instead of wrapping.
     EXPECT_GT(length(previous), 9 * kPi);
+  }
+}
+
+// Off a single spin axis, exp is singular on the shell |v| = 2π (every axis maps to
+// the identity), so a track that wobbles there may jump; between shells it must not.
+TEST(Math, LogContinuousDoesNotWrapBetweenShells) {
+  Random rng(12);
+  for (int track = 0; track < 20; ++track) {
+    Quatd q = rng.rotation();
+    Vec3d previous = quat_log(q);
+    const Vec3d spin = rng.unit_vector() * 0.03;
+    for (int i = 0; i < 400; ++i) {
+      q = normalize(q * quat_exp(spin + rng.vector(0.01)));
+      const Vec3d v = quat_log_continuous((i % 2) ? -q : q, previous);
+      ASSERT_LT(rotation_distance(quat_exp(v), q), 1e-12);
+      const double shell_gap = std::fabs(std::remainder(length(v), 2 * kPi));
+      if (shell_gap > 0.5) {
+        ASSERT_LT(distance(v, previous), 0.5) << "track " << track << " step " << i;
+      }
+      previous = v;
+    }
   }
 }
 
@@ -259,7 +304,8 @@ TEST(Math, SlerpEndpointsAndMidpoint) {
     EXPECT_NEAR(length(mid), 1.0, 1e-14);
     EXPECT_LT(rotation_distance(mid, a * from_axis_angle(axis, angle / 2)), 1e-9);
     const double t = rng.uniform(0.0, 1.0);
-    EXPECT_NEAR(angle_between(a, slerp(a, b, t)), t * angle, 1e-6 + 2e-3 * angle * (angle < 0.05 ? angle : 0.0));
+    EXPECT_NEAR(angle_between(a, slerp(a, b, t)), t * angle,
+                1e-6 + 2e-3 * angle * (angle < 0.05 ? angle : 0.0));
     // nlerp has the right endpoints and stays on the same great arc.
     EXPECT_LT(rotation_distance(nlerp(a, b, 1.0), b), 1e-14);
     EXPECT_LT(rotation_distance(nlerp(a, b, 0.5), mid), 1e-9);

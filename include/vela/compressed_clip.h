@@ -41,6 +41,7 @@ enum class TrackKind : uint8_t { bind = 0, constant = 1, animated = 2 };
 struct TrackHeader {
   TrackKind kind = TrackKind::bind;
   uint8_t bits[4] = {0, 0, 0, 0};  // codec-specific field widths of one key
+  uint16_t key_bits = 0;           // bits of one key (its stride in the payload)
   uint32_t num_keys = 0;           // constant: 1; animated: >= 2
   uint32_t first_key = 0;          // index of key 0 in CompressedClip::key_frames
   uint32_t first_param = 0;        // index into CompressedClip::params
@@ -57,14 +58,16 @@ struct CompressedClip {
   uint32_t num_samples = 0;
 
   Codec codec = Codec::velocity;
-  Variant variant = Variant::slerp180_poly7;  // the decoder the error was measured through
+  Variant variant = Variant::slerp180_sincos;  // the decoder the error was measured through
   double error_tolerance = 0.01;              // the guarantee, clip units
   double shell_distance = 3.0;                // 0: per-joint vertex distances
 
   std::vector<TrackHeader> rotations;     // one per joint
   std::vector<TrackHeader> translations;  // one per joint
   std::vector<TrackHeader> scales;        // one per joint
-  std::vector<uint32_t> key_frames;       // frame index of every key of every track
+  // Frame index of every key of every animated track (constant and bind tracks
+  // have none: their num_keys = 1 / 0 refers to the stored value, not to frames).
+  std::vector<uint32_t> key_frames;
   std::vector<uint32_t> anchor_keys;      // velocity_chained: key indices with a stored pose
   std::vector<float> params;              // per-track floats
   std::vector<uint8_t> payload;           // bit-packed keys (LSB first)
@@ -82,5 +85,16 @@ Variant parse_variant(const std::string& name);
 // Whether `variant` can play data of `codec`, and the default one.
 bool variant_supports(Codec codec, Variant variant);
 Variant default_variant(Codec codec);
+
+// Bits a track occupies in `payload` from its bit_offset (the one formula the
+// codecs, the file and the loader share). Layout of animated tracks, per codec:
+//  velocity:         (num_keys − 1) records of key_bits: pose, axis, angle (the
+//                    last key only ends the last segment, nothing is stored for it)
+//  velocity_chained: (num_keys − 1) records of key_bits: axis, angle; then
+//                    num_anchors full poses of 2 + 3·bits[0] bits (smallest three)
+//  expmap, keyframe: num_keys records of key_bits
+//  translations and scales: num_keys records of key_bits
+// Constant and bind tracks store nothing in the payload (constants are params).
+uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& header);
 
 }  // namespace vela

@@ -55,10 +55,11 @@ class ErrorEvaluator {
 
  private:
   const RawClip& source_;
-  std::vector<double> distances_;            // per joint
-  std::vector<Transformd> source_object_;    // samples × joints
+  std::vector<double> distances_;          // per joint
+  std::vector<Transformd> source_object_;  // samples × joints
   std::vector<Transformd> lossy_local_, lossy_object_;
   std::vector<double> sample_errors_;
+  std::vector<Vec3d> source_vertices_;  // samples × joints × 3 virtual vertices
 };
 
 }  // namespace vela

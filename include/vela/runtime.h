@@ -24,7 +24,8 @@ Isa default_isa();
 size_t isa_width(Isa isa);  // joints per step: 1, 4, 4, 8, 16
 
 // Structure-of-arrays output: one stream per component, each with room for at
-// least `capacity` joints (pad to a multiple of 16 to let kernels write whole blocks).
+// least `capacity` joints (>= the clip's joint count). Exactly num_joints values are
+// written to each stream; no alignment or padding is required.
 struct PoseSoA {
   float* rotation[4] = {};  // x, y, z, w
   float* translation[3] = {};
@@ -33,7 +34,9 @@ struct PoseSoA {
 };
 
 // Per-instance playback state: each joint's current key segment and its cached
-// constants. Create once per playing instance; sampling never allocates.
+// constants. Create once per playing instance; sampling never allocates. Any order
+// of times is correct (forward, backward, looping, seeks); only joints whose time
+// left their cached segment are decoded again. One thread at a time per context.
 class Context {
  public:
   // Binds to `clip` (which must outlive the context), decodes with `variant`
@@ -57,12 +60,15 @@ class Context {
   std::unique_ptr<State> state_;
 };
 
-// Local pose of every joint at `time` seconds (clamped to the clip).
+// Local pose of every joint at `time` seconds (clamped to the clip). Throws
+// vela::Error if the output holds fewer joints than the clip; writes exactly
+// num_joints entries. Rotations are unit quaternions (within ~2e-7).
 void sample(Context& context, double time, const PoseSoA& out);
 void sample(Context& context, double time, std::span<Transformf> out);
 
-// Many instances at once (a crowd), optionally over `threads` worker threads;
-// results are identical to sampling each alone.
+// Many instances at once (a crowd), optionally over `threads` threads in all (the
+// caller included; a small pool of std::threads kept between calls); results are
+// identical to sampling each alone. Each instance needs its own context.
 struct Instance {
   Context* context = nullptr;
   double time = 0;

@@ -16,8 +16,8 @@ void check_split(const char* function, int axis_bits, int angle_bits) {
   detail::check_bits(function, axis_bits, 4, 24);
   detail::check_bits(function, angle_bits, 1, 32);
   if (2 * axis_bits + angle_bits > 64)
-    throw Error(std::string("vela::quant::") + function + ": 2·axis_bits + angle_bits = " +
-                std::to_string(2 * axis_bits + angle_bits) + " exceeds 64");
+    throw Error(std::string("vela::quant::") + function +
+                ": 2·axis_bits + angle_bits = " + std::to_string(2 * axis_bits + angle_bits) + " exceeds 64");
 }
 
 }  // namespace

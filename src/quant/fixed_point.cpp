@@ -48,7 +48,9 @@ Range make_range(std::span<const double> values) {
     lo = std::min(lo, v);
     hi = std::max(hi, v);
   }
-  const double extent = hi - lo;
+  double extent = hi - lo;
+  // hi - lo is rounded: nudge it up so that every value lies in [min, min + extent].
+  while (lo + extent < hi) extent = std::nextafter(extent, INFINITY);
   if (!std::isfinite(extent)) throw Error("vela::quant::make_range: the values' extent overflows a double");
   return {lo, extent};
 }

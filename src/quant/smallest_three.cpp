@@ -4,6 +4,7 @@
 // symmetric snorm mapping so that 0 is exact: the identity and rotations about one
 // axis keep their zeros. Layout, LSB first: 2-bit index, then the three kept
 // components in index order.
+#include <algorithm>
 #include <cmath>
 
 #include "quant/checks.h"
@@ -49,6 +50,53 @@ Quatd decode_smallest_three(uint64_t code, int bits) {
   }
   q[dropped] = std::sqrt(std::max(0.0, 1.0 - sum_squares));
   return normalize(q);
+}
+
+// The decoded quaternion depends on all three codes through the rebuilt largest
+// component, so rounding each one alone is not the nearest code: search the 3x3x3
+// block around the rounded codes (same index) for the smallest decoded angle. The
+// kept components are decoded once per candidate value, not once per candidate.
+uint64_t encode_smallest_three_precise(Quatd q, int bits) {
+  const uint64_t rounded = encode_smallest_three(q, bits);
+  q = normalize(q);
+  const int dropped = int(rounded & 3);
+  if (q[dropped] < 0) q = -q;
+  const uint64_t mask = (uint64_t(1) << bits) - 1;
+  int kept_index[3];
+  for (int i = 0, k = 0; i < 4; ++i)
+    if (i != dropped) kept_index[k++] = i;
+
+  // values[c][d]: component c decoded from its rounded code + d - 1 (NAN if outside).
+  double values[3][3];
+  uint32_t codes[3][3];
+  for (int c = 0; c < 3; ++c) {
+    const int64_t code = int64_t((rounded >> (2 + c * bits)) & mask);
+    for (int d = 0; d < 3; ++d) {
+      const int64_t candidate = code + d - 1;
+      const bool inside = candidate >= 0 && candidate <= int64_t(mask);
+      codes[c][d] = uint32_t(inside ? candidate : 0);
+      values[c][d] = inside ? decode_snorm(codes[c][d], bits) * kComponentLimit : NAN;
+    }
+  }
+  int best[3] = {1, 1, 1};
+  double best_error = INFINITY;
+  for (int step = 0; step < 27; ++step) {
+    const int d[3] = {step % 3, step / 3 % 3, step / 9};
+    const double a = values[0][d[0]], b = values[1][d[1]], c = values[2][d[2]];
+    if (std::isnan(a) || std::isnan(b) || std::isnan(c)) continue;
+    const double sum_squares = a * a + b * b + c * c;
+    const double w = std::sqrt(std::max(0.0, 1.0 - sum_squares));
+    const double norm = sum_squares > 1.0 ? 1.0 / std::sqrt(sum_squares) : 1.0;
+    // |q - d|², monotonic in the rotation angle and precise for tiny angles (both
+    // have a positive dropped component, so -d is never nearer).
+    const double e0 = q[kept_index[0]] - a * norm, e1 = q[kept_index[1]] - b * norm,
+                 e2 = q[kept_index[2]] - c * norm, e3 = q[dropped] - w;
+    const double error = e0 * e0 + e1 * e1 + e2 * e2 + e3 * e3;
+    if (error < best_error) best[0] = d[0], best[1] = d[1], best[2] = d[2], best_error = error;
+  }
+  uint64_t code = uint64_t(dropped);
+  for (int c = 0; c < 3; ++c) code |= uint64_t(codes[c][best[c]]) << (2 + c * bits);
+  return code;
 }
 
 }  // namespace vela::quant

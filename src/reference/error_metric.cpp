@@ -9,22 +9,50 @@
 
 namespace vela {
 
-double vertex_error(const Transformd& source_object, const Transformd& lossy_object, double distance) {
-  double worst = 0.0;
-  for (int axis = 0; axis < 3; ++axis) {
-    Vec3d vertex;
-    vertex[axis] = distance;
-    const double e = vela::distance(transform_point(source_object, vertex), transform_point(lossy_object, vertex));
+namespace {
+
+// The three virtual vertices of a joint: translation + d * scale_i * (column i of
+// the rotation matrix). Same as transform_point(x, d e_i), with the matrix built once.
+struct Vertices {
+  Vec3d v[3];
+};
+
+Vertices virtual_vertices(const Transformd& x, double d) {
+  const Quatd& q = x.rotation;
+  const double xx = q.x * q.x, yy = q.y * q.y, zz = q.z * q.z;
+  const double xy = q.x * q.y, xz = q.x * q.z, yz = q.y * q.z;
+  const double wx = q.w * q.x, wy = q.w * q.y, wz = q.w * q.z;
+  const double dx = d * x.scale.x, dy = d * x.scale.y, dz = d * x.scale.z;
+  Vertices r;
+  r.v[0] = x.translation + Vec3d{1 - 2 * (yy + zz), 2 * (xy + wz), 2 * (xz - wy)} * dx;
+  r.v[1] = x.translation + Vec3d{2 * (xy - wz), 1 - 2 * (xx + zz), 2 * (yz + wx)} * dy;
+  r.v[2] = x.translation + Vec3d{2 * (xz + wy), 2 * (yz - wx), 1 - 2 * (xx + yy)} * dz;
+  return r;
+}
+
+double largest_distance(const Vec3d* a, const Vertices& b) {
+  double worst_squared = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const Vec3d delta = a[i] - b.v[i];
+    const double e = dot(delta, delta);
     // A NaN must not hide behind max(): a broken decoder has infinite error.
-    if (!(e <= worst)) worst = std::isnan(e) ? std::numeric_limits<double>::infinity() : e;
+    if (!(e <= worst_squared)) worst_squared = std::isnan(e) ? std::numeric_limits<double>::infinity() : e;
   }
-  return worst;
+  return std::sqrt(worst_squared);
+}
+
+}  // namespace
+
+double vertex_error(const Transformd& source_object, const Transformd& lossy_object, double distance) {
+  return largest_distance(virtual_vertices(source_object, distance).v,
+                          virtual_vertices(lossy_object, distance));
 }
 
 namespace {
 
 Transformd source_local(const RawClip& clip, size_t joint, uint32_t sample) {
-  return Transformd(clip.rotations[joint][sample], clip.translations[joint][sample], clip.scales[joint][sample]);
+  return Transformd(clip.rotations[joint][sample], clip.translations[joint][sample],
+                    clip.scales[joint][sample]);
 }
 
 void check_shape(const RawClip& clip) {
@@ -55,9 +83,15 @@ ErrorEvaluator::ErrorEvaluator(const RawClip& source, double shell) : source_(so
   lossy_object_.resize(n);
   sample_errors_.resize(n);
   std::vector<Transformd> local(n);
+  source_vertices_.resize(3 * n * source.num_samples);
   for (uint32_t s = 0; s < source.num_samples; ++s) {
     for (size_t j = 0; j < n; ++j) local[j] = source_local(source, j, s);
-    local_to_object<double>(source.skeleton.parents, local, std::span(source_object_).subspan(s * n, n));
+    const std::span<Transformd> object = std::span(source_object_).subspan(s * n, n);
+    local_to_object<double>(source.skeleton.parents, local, object);
+    for (size_t j = 0; j < n; ++j) {
+      const Vertices v = virtual_vertices(object[j], distances_[j]);
+      std::copy(v.v, v.v + 3, source_vertices_.begin() + ptrdiff_t(3 * (s * n + j)));
+    }
   }
 }
 
@@ -69,9 +103,10 @@ std::span<const Transformd> ErrorEvaluator::source_object(uint32_t sample) const
 void ErrorEvaluator::measure_sample(uint32_t sample, std::span<const Transformd> lossy_local,
                                     std::span<double> per_joint) {
   local_to_object<double>(source_.skeleton.parents, lossy_local, lossy_object_);
-  const std::span<const Transformd> reference = source_object(sample);
-  for (size_t j = 0; j < reference.size(); ++j)
-    per_joint[j] = vertex_error(reference[j], lossy_object_[j], distances_[j]);
+  const size_t n = source_.num_joints();
+  const Vec3d* reference = source_vertices_.data() + 3 * size_t(sample) * n;
+  for (size_t j = 0; j < n; ++j)
+    per_joint[j] = largest_distance(reference + 3 * j, virtual_vertices(lossy_object_[j], distances_[j]));
 }
 
 ErrorReport ErrorEvaluator::measure(const PoseSampler& lossy) {

@@ -1,8 +1,10 @@
 #include "vela/raw_sampling.h"
 
 #include <algorithm>
-#include <cassert>
 #include <cmath>
+#include <string>
+
+#include "vela/error.h"
 
 namespace vela {
 
@@ -35,7 +37,11 @@ SamplePair locate(const RawClip& clip, double time) {
 }  // namespace
 
 void sample_raw(const RawClip& clip, double time, std::span<Transformd> out) {
-  assert(out.size() == clip.num_joints());
+  if (out.size() != clip.num_joints() || clip.rotations.size() != out.size() ||
+      clip.translations.size() != out.size() || clip.scales.size() != out.size())
+    throw Error(clip.name + ": sample_raw: pose buffer or track count does not match the " +
+                std::to_string(clip.num_joints()) + " joints");
+  if (clip.num_samples == 0) throw Error(clip.name + ": sample_raw: clip has no samples");
   const SamplePair p = locate(clip, time);
   for (size_t j = 0; j < out.size(); ++j) {
     const Quatd& r0 = clip.rotations[j][p.first];

@@ -1,0 +1,141 @@
+// Playback of one instance: sequential (60 Hz, looping), random access and cold,
+// for every clip × codec × variant × ISA. One iteration is one whole local pose
+// (rotation, translation and scale of every joint) written.
+#include <algorithm>
+#include <random>
+#include <span>
+#include <vector>
+
+#include "bench/bench_common.h"
+#include "vela/error.h"
+
+namespace vela::bench {
+namespace {
+
+constexpr double kPlaybackRate = 60.0;
+constexpr size_t kRandomTimes = 4096;  // a power of two: the index wraps by mask
+
+std::vector<double> random_times(double duration, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> uniform(0.0, duration);
+  std::vector<double> times(kRandomTimes);
+  for (double& t : times) t = uniform(rng);
+  return times;
+}
+
+// SoA output streams in one pool with a 64-byte gap between them (streams a
+// multiple of 4 KiB apart alias in the L1 cache and slow every ISA down).
+struct SoaPool {
+  explicit SoaPool(size_t joints) {
+    const size_t padded = (joints + 15) / 16 * 16;
+    size_t stride = padded + 16;
+    if (stride % 1024 == 0) stride += 16;
+    floats.assign(stride * 10 + 16, 0.0f);
+    float* base = floats.data();
+    for (int c = 0; c < 4; ++c) pose.rotation[c] = base + stride * size_t(c);
+    for (int c = 0; c < 3; ++c) pose.translation[c] = base + stride * size_t(4 + c);
+    for (int c = 0; c < 3; ++c) pose.scale[c] = base + stride * size_t(7 + c);
+    pose.capacity = padded;
+  }
+  std::vector<float> floats;
+  PoseSoA pose;
+};
+
+void run_sequential(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa, bool soa) {
+  Context context(clip, variant, isa);
+  std::vector<Transformf> out(clip.num_joints());
+  SoaPool pool(clip.num_joints());
+  const double duration = clip.duration();
+  const double step = 1.0 / kPlaybackRate;
+  double time = 0;
+  for (auto _ : state) {
+    if (soa)
+      sample(context, time, pool.pose);
+    else
+      sample(context, time, std::span<Transformf>(out));
+    benchmark::ClobberMemory();
+    time += step;
+    if (time > duration) time = 0;  // looping
+  }
+}
+
+void run_random(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa) {
+  Context context(clip, variant, isa);
+  std::vector<Transformf> out(clip.num_joints());
+  const std::vector<double> times = random_times(clip.duration(), 7);
+  size_t next = 0;
+  for (auto _ : state) {
+    sample(context, times[next++ & (kRandomTimes - 1)], std::span<Transformf>(out));
+    benchmark::ClobberMemory();
+  }
+}
+
+// A fresh context every iteration. Contexts are built in pools with the timer
+// paused (pausing costs a few hundred ns, amortized over the pool), so the time
+// is the first sample of a new context: every joint's segment searched and refreshed.
+void run_cold(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa) {
+  const size_t pool_size = std::clamp<size_t>(16384 / clip.num_joints(), 8, 128);
+  std::vector<Context> pool;
+  pool.reserve(pool_size);
+  std::vector<Transformf> out(clip.num_joints());
+  const std::vector<double> times = random_times(clip.duration(), 11);
+  size_t next = 0, used = pool_size;
+  for (auto _ : state) {
+    if (used == pool_size) {
+      state.PauseTiming();
+      pool.clear();
+      for (size_t i = 0; i < pool_size; ++i) pool.emplace_back(clip, variant, isa);
+      used = 0;
+      state.ResumeTiming();
+    }
+    sample(pool[used++], times[next++ & (kRandomTimes - 1)], std::span<Transformf>(out));
+    benchmark::ClobberMemory();
+  }
+}
+
+void run_playback(benchmark::State& state, const BenchInfo& info) {
+  const CompressedClip* clip = nullptr;
+  try {
+    clip = &compressed(info.clip, info.codec).clip;
+  } catch (const std::exception& e) {
+    state.SkipWithError(e.what());
+    for (auto _ : state) {
+    }
+    return;
+  }
+  if (info.mode == "sequential") run_sequential(state, *clip, info.variant, info.isa, false);
+  if (info.mode == "sequential_soa") run_sequential(state, *clip, info.variant, info.isa, true);
+  if (info.mode == "random") run_random(state, *clip, info.variant, info.isa);
+  if (info.mode == "cold") run_cold(state, *clip, info.variant, info.isa);
+  set_pose_counters(state, 1.0, clip->num_joints());
+}
+
+void register_one(const BenchInfo& info) {
+  const std::string name = "playback/" + info.mode + "/" + clips()[info.clip].name + "/" +
+                           codec_name(info.codec) + "/" + variant_name(info.variant) + "/" +
+                           isa_name(info.isa);
+  registry()[name] = info;
+  benchmark::RegisterBenchmark(name.c_str(), [info](benchmark::State& state) { run_playback(state, info); });
+}
+
+}  // namespace
+
+void register_playback_benchmarks() {
+  for (size_t clip = 0; clip < clips().size(); ++clip)
+    for (const Codec codec : all_codecs())
+      for (const Variant variant : variants_of(codec))
+        for (const Isa isa : supported_isas()) {
+          BenchInfo info{"playback", "", clip, codec, variant, isa, 1};
+          for (const char* mode : {"sequential", "random", "cold"}) {
+            info.mode = mode;
+            register_one(info);
+          }
+          // SoA output (no transpose to transforms) for each codec's default decoder.
+          if (variant == default_variant(codec)) {
+            info.mode = "sequential_soa";
+            register_one(info);
+          }
+        }
+}
+
+}  // namespace vela::bench

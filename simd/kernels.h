@@ -1,0 +1,97 @@
+// simd/kernels.h — the sampling kernels' interface: declarations only, no batch code.
+//
+// Every kernel is a member of Kernels<Tag>, one explicit instantiation per
+// instruction set, each in its own translation unit compiled with that ISA's flags
+// (kernels_<isa>.cpp). The bodies live in kernels_impl.h, which only those
+// translation units include, so no inline kernel code can be shared between ISAs or
+// with the dispatcher (see simd/README.md for the symbol check that enforces it).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "vela/compressed_clip.h"
+
+namespace vela::simd {
+
+// Instruction-set tags (the kernels map them to xsimd architectures).
+struct ScalarTag;  // plain C++, one joint per step
+struct Sse2Tag;    // xsimd::sse2, 4
+struct Sse41Tag;   // xsimd::sse4_1, 4
+struct Avx2Tag;    // xsimd::fma3<xsimd::avx2>, 8
+struct Avx512Tag;  // xsimd::avx512bw, 16
+
+// Streams are padded to a multiple of this many joints and 64-byte aligned.
+inline constexpr size_t kBlock = 16;
+inline constexpr size_t kNumVariants = 8;
+
+// One key segment's constants per joint, structure of arrays. Which streams a
+// variant reads (the others may be null):
+//   velocity codecs  a = q (pose at frame0), b = e = q ⊗ (axis, 0), c = axis, rate = speed/2
+//   expmap           c = v0 (rotation vector at frame0), d = delta per frame
+//   keyframe         a = q0, b = q1 (aligned with q0), rate = 1/(frame1 − frame0)
+struct RotationStreams {
+  const float* a[4] = {};
+  const float* b[4] = {};
+  const float* c[3] = {};
+  const float* d[3] = {};
+  const float* rate = nullptr;
+  const int32_t* frame0 = nullptr;
+};
+
+// value + u·velocity. When `animated` is false every velocity is zero and the
+// kernels copy `value` without arithmetic.
+struct VectorStreams {
+  const float* value[3] = {};
+  const float* velocity[3] = {};
+  const int32_t* frame0 = nullptr;
+  bool animated = true;
+};
+
+// One sampling call. Lane i evaluates its segments at u = float(frame − frame0[i]) + frac.
+// Streams hold a multiple of kBlock joints; exactly `count` joints are written.
+struct SampleArgs {
+  RotationStreams rotation;
+  VectorStreams translation;
+  VectorStreams scale;
+  int32_t frame = 0;
+  float frac = 0;
+  size_t count = 0;
+  // Structure-of-arrays output (rotation x y z w, translation x y z, scale x y z)...
+  float* soa[10] = {};
+  // ... or an array of Transformf (10 floats each, in that order).
+  float* aos = nullptr;
+};
+
+using SampleFn = void (*)(const SampleArgs&);
+// Writes the indices of the blocks of kBlock joints that hold a lane with
+// frame < frame0 or frame >= frame1 to `stale_blocks`; returns how many.
+// `padded_count` is a multiple of kBlock.
+using FindStaleFn = size_t (*)(const int32_t* frame0, const int32_t* frame1, size_t padded_count, int32_t frame,
+                               uint32_t* stale_blocks);
+
+struct KernelTable {
+  size_t width = 1;                   // joints per step
+  SampleFn soa[kNumVariants] = {};    // indexed by Variant
+  SampleFn aos[kNumVariants] = {};
+  FindStaleFn find_stale = nullptr;
+};
+
+template <class Tag>
+struct Kernels {
+  // The table of this ISA's kernels (defined in its translation unit).
+  static const KernelTable& table();
+
+  template <Variant V, bool kAos>
+  static void sample(const SampleArgs& args);
+  static size_t find_stale(const int32_t* frame0, const int32_t* frame1, size_t padded_count, int32_t frame,
+                           uint32_t* stale_blocks);
+};
+
+extern template struct Kernels<ScalarTag>;
+extern template struct Kernels<Sse2Tag>;
+extern template struct Kernels<Sse41Tag>;
+extern template struct Kernels<Avx2Tag>;
+extern template struct Kernels<Avx512Tag>;
+
+}  // namespace vela::simd

@@ -1,0 +1,37 @@
+// simd/ops_scalar.h — the kernels' operations on plain floats: the scalar ISA
+// (one joint per step). Included only by kernels_scalar.cpp.
+#pragma once
+
+#ifndef VELA_KERNEL_TU
+#error "simd/ops_scalar.h is for the per-ISA kernel translation units only"
+#endif
+
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+namespace vela::simd {
+
+struct ScalarOps {
+  using F = float;
+  static constexpr size_t width = 1;
+
+  static F load(const float* p) { return *p; }
+  static void store(float* p, F v) { *p = v; }
+  static void store_aligned(float* p, F v) { *p = v; }
+  static F splat(float v) { return v; }
+  static F fma(F a, F b, F c) { return a * b + c; }
+  static F sqrt(F x) { return std::sqrt(x); }
+  static F max(F a, F b) { return a > b ? a : b; }
+  static F select_less(F x, float limit, F if_less, F otherwise) { return x < limit ? if_less : otherwise; }
+  static void sincos(F x, F& s, F& c) {
+    s = std::sin(x);
+    c = std::cos(x);
+  }
+  static F frame_u(const int32_t* frame0, int32_t frame, F frac) { return float(frame - *frame0) + frac; }
+  static bool any_stale(const int32_t* frame0, const int32_t* frame1, int32_t frame) {
+    return frame < *frame0 || frame >= *frame1;
+  }
+};
+
+}  // namespace vela::simd

@@ -1,0 +1,162 @@
+// `vela bench FILE.vela [--isa all|X] [--variant all|V] [--mode all|M] [--repetitions N] [--poses N]
+// [--json]`: a quick, honest playback measurement on the user's own clip (see vela/playback_timing.h):
+// warm-up, repeated batches, the median and the spread of ns per pose and per joint.
+//
+// Defaults: the instruction set vela would dispatch to ($VELA_ISA or the widest) and
+// the decoder the clip was compressed for; `all` measures every supported one.
+// `--poses N` times exactly one batch of N poses after a one-pose warm-up, for
+// instruction counting under valgrind --tool=callgrind (timings there mean nothing).
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "cli/command.h"
+#include "cli/json.h"
+#include "vela/error.h"
+#include "vela/playback_timing.h"
+#include "vela/runtime.h"
+#include "vela/vela_file.h"
+
+namespace vela::cli {
+namespace {
+
+std::vector<Isa> chosen_isas(const std::string& text, std::vector<std::string>& skipped) {
+  if (text.empty()) return {default_isa()};
+  if (text != "all") {
+    const Isa isa = parse_isa(text);
+    if (!isa_supported(isa))
+      throw Error(std::string("instruction set ") + isa_name(isa) + " is not supported by this CPU/OS");
+    return {isa};
+  }
+  std::vector<Isa> out;
+  for (const Isa isa : {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512}) {
+    if (isa_supported(isa))
+      out.push_back(isa);
+    else
+      skipped.push_back(isa_name(isa));
+  }
+  return out;
+}
+
+std::vector<Variant> chosen_variants(const std::string& text, const CompressedClip& clip) {
+  if (text.empty()) return {clip.variant};
+  if (text != "all") {
+    const Variant variant = parse_variant(text);
+    if (!variant_supports(clip.codec, variant))
+      throw Error(std::string("variant ") + variant_name(variant) + " cannot play codec " +
+                  codec_name(clip.codec));
+    return {variant};
+  }
+  std::vector<Variant> out;
+  for (int v = int(Variant::straightforward); v <= int(Variant::nlerp); ++v)
+    if (variant_supports(clip.codec, Variant(v))) out.push_back(Variant(v));
+  return out;
+}
+
+std::vector<PlaybackMode> chosen_modes(const std::string& text) {
+  if (text.empty() || text == "all")
+    return {PlaybackMode::sequential, PlaybackMode::random, PlaybackMode::cold};
+  return {parse_playback_mode(text)};
+}
+
+std::string result_json(const PlaybackTiming& t) {
+  JsonObject o;
+  o.add("isa", isa_name(t.isa))
+      .add("variant", variant_name(t.variant))
+      .add("mode", playback_mode_name(t.mode))
+      .add("ns_per_pose", t.ns_per_pose)
+      .add("ns_per_joint", t.ns_per_joint)
+      .add("joints", double(t.joints))
+      .add("ns_per_pose_min", t.ns_per_pose_min)
+      .add("ns_per_pose_max", t.ns_per_pose_max)
+      .add("spread", t.spread)
+      .add("repetitions", double(t.repetitions))
+      .add("poses_per_repetition", double(t.poses_per_repetition))
+      .add("warmup_poses", double(t.warmup_poses));
+  if (!t.note.empty()) o.add("note", t.note);
+  return o.str();
+}
+
+void print_table(const std::string& path, const CompressedClip& clip,
+                 const std::vector<PlaybackTiming>& results, const std::vector<std::string>& skipped) {
+  std::printf("%s: clip '%s', %zu joints, codec %s, %.6g s at %g Hz; median of %u batches\n", path.c_str(),
+              clip.name.c_str(), clip.num_joints(), codec_name(clip.codec), clip.duration(), clip.sample_rate,
+              results.empty() ? 0u : results.front().repetitions);
+  std::printf("%-7s %-16s %-11s %12s %12s %8s\n", "isa", "variant", "mode", "ns/pose", "ns/joint", "spread");
+  for (const PlaybackTiming& t : results)
+    std::printf("%-7s %-16s %-11s %12.1f %12.3f %7.1f%%\n", isa_name(t.isa), variant_name(t.variant),
+                playback_mode_name(t.mode), t.ns_per_pose, t.ns_per_joint, 100 * t.spread);
+  for (const std::string& isa : skipped) std::printf("(%s: not supported here, skipped)\n", isa.c_str());
+  for (const PlaybackTiming& t : results)
+    if (t.mode == PlaybackMode::cold) {
+      std::printf("cold: %s\n", t.note.c_str());
+      break;
+    }
+}
+
+int run_bench(Args& args) {
+  const bool json = args.take_flag("--json");
+  const std::string isa_text = args.take_value("--isa").value_or("");
+  const std::string variant_text = args.take_value("--variant").value_or("");
+  const std::string mode_text = args.take_value("--mode").value_or("");
+  const double poses = args.take_double("--poses", 0);
+  const double repetitions = args.take_double("--repetitions", 11);
+  const std::string path = args.take_positional("FILE.vela");
+  args.finish();
+  if (poses != 0 && (poses < 1 || poses > 1e9 || poses != double(uint64_t(poses))))
+    throw Error("option --poses must be a whole number in [1, 1e9]");
+  if (repetitions < 1 || repetitions > 100000 || repetitions != double(uint64_t(repetitions)))
+    throw Error("option --repetitions must be a whole number in [1, 100000]");
+
+  const CompressedClip clip = load_vela(path);
+  std::vector<std::string> skipped;
+  const std::vector<Isa> isas = chosen_isas(isa_text, skipped);
+  const std::vector<Variant> variants = chosen_variants(variant_text, clip);
+  const std::vector<PlaybackMode> modes = chosen_modes(mode_text);
+
+  PlaybackTimingSettings settings;
+  settings.repetitions = uint32_t(repetitions);
+  if (poses != 0) {  // exactly one batch of `poses`, for instruction counting
+    settings.repetitions = 1;
+    settings.min_batch_poses = uint32_t(poses);
+    settings.min_batch_seconds = 0;
+    settings.warmup_seconds = 0;
+  }
+  std::vector<PlaybackTiming> results;
+  for (const Isa isa : isas)
+    for (const Variant variant : variants)
+      for (const PlaybackMode mode : modes) {
+        settings.isa = isa;
+        settings.variant = variant;
+        settings.mode = mode;
+        results.push_back(time_playback(clip, settings));
+      }
+
+  if (!json) {
+    print_table(path, clip, results, skipped);
+    return 0;
+  }
+  std::string list;
+  for (const PlaybackTiming& t : results) list += (list.empty() ? "" : ", ") + result_json(t);
+  std::string skipped_list;
+  for (const std::string& isa : skipped)
+    skipped_list += (skipped_list.empty() ? "" : ", ") + json_string(isa);
+  JsonObject o;
+  o.add("file", path)
+      .add("clip", clip.name)
+      .add("codec", codec_name(clip.codec))
+      .add("joints", double(clip.num_joints()))
+      .add("dispatch", isa_name(default_isa()))
+      .raw("unsupported_isas", "[" + skipped_list + "]")
+      .raw("results", "[" + list + "]");
+  std::printf("%s\n", o.str().c_str());
+  return 0;
+}
+
+const Register kBench("bench",
+                      "bench FILE.vela [--isa all|ISA] [--variant all|V] [--mode all|sequential|random|cold] "
+                      "[--repetitions N] [--poses N] [--json]   playback speed: median and spread",
+                      run_bench);
+
+}  // namespace
+}  // namespace vela::cli

@@ -1,0 +1,27 @@
+// Internal: the one place that computes velocity segments and chained poses.
+//
+// The chained codec's key poses are not stored: each is the end pose of the
+// previous segment. Encoder and decoder both call these functions, which use only
+// IEEE-exact operations (+ − × ÷ √, no libm sin/cos whose last bit may depend on
+// the CPU's code path), and the library is built with -ffp-contract=off, so the
+// chain is bit-identical wherever it is computed.
+#pragma once
+
+#include <cstdint>
+
+#include "vela/math.h"
+#include "vela/segment.h"
+
+namespace vela::codec {
+
+// sin and cos of x for |x| <= π/2 (Taylor series to x^25, error < 1e-16).
+void chain_sincos(double x, double& s, double& c);
+
+// The segment [frame0, frame1) starting at pose q and turning by `angle` (radians,
+// in [0, π]) about the unit `axis` (in q's local frame) by frame1.
+RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis, double angle);
+
+// The pose a velocity segment reaches at frame1: normalize(q ⊗ quat(axis, speed·span)).
+Quatd chain_end(const RotationSegment& segment);
+
+}  // namespace vela::codec

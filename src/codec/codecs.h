@@ -1,0 +1,81 @@
+// Internal: the encoders and key decoders of every codec. Each codec's key layout
+// lives in its own file (velocity_codec.cpp, velocity_chained_codec.cpp,
+// expmap_codec.cpp, keyframe_codec.cpp, vector_track_codec.cpp); the formula of a
+// track's size is vela::track_payload_bits.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "codec/track_view.h"
+#include "vela/compressed_clip.h"
+#include "vela/segment.h"
+
+namespace vela::codec {
+
+// Field widths of a rotation key, per codec (TrackHeader::bits):
+//  velocity, velocity_chained: [0] smallest-three bits per component of a stored pose,
+//                              [1] octahedral bits per axis component, [2] angle bits
+//  expmap:                     [0..2] bits of each rotation-vector component
+//  keyframe:                   [0] smallest-three bits per component
+// Translations and scales:     [0..2] bits of each component.
+struct FieldBits {
+  uint8_t b[3] = {0, 0, 0};
+};
+
+struct RotationTrackInput {
+  std::span<const Quatd> samples;   // the source, every sample
+  std::span<const uint32_t> frames;  // key frames: strictly increasing, 0 … last sample, >= 2
+  FieldBits bits;
+  uint32_t anchor_keys = 16;    // velocity_chained: a stored pose at least every N keys
+  double anchor_frames = 30.0;  // … and every this many frames
+};
+
+// Limits of each field (quantize.h), used by the bit search.
+FieldBits min_rotation_bits(Codec codec);
+FieldBits max_rotation_bits(Codec codec);
+FieldBits min_vector_bits();
+FieldBits max_vector_bits();
+
+// Encodes an animated rotation track. For velocity_chained, `chain_poses` (if not
+// null) receives the pose the encoder used at every key but the last, for tests.
+EncodedTrack encode_rotation_track(Codec codec, const RotationTrackInput& input,
+                                   std::vector<Quatd>* chain_poses = nullptr);
+EncodedTrack encode_velocity_track(const RotationTrackInput& input);
+EncodedTrack encode_velocity_chained_track(const RotationTrackInput& input, std::vector<Quatd>* chain_poses);
+EncodedTrack encode_expmap_track(const RotationTrackInput& input);
+EncodedTrack encode_keyframe_track(const RotationTrackInput& input);
+EncodedTrack encode_constant_rotation(Quatd q);  // 4 float params
+EncodedTrack encode_bind_track();
+
+// The segment starting at key `key` of an animated rotation track.
+RotationSegment decode_velocity_key(const TrackView& view, uint32_t key);
+RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key, const RotationSegment* previous);
+RotationSegment decode_expmap_key(const TrackView& view, uint32_t key);
+RotationSegment decode_keyframe_key(const TrackView& view, uint32_t key);
+
+// Any rotation track (bind: `bind` is the value) at `frame`.
+RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bind, const RotationSegment* previous);
+
+struct VectorTrackInput {
+  std::span<const Vec3d> samples;
+  std::span<const uint32_t> frames;
+  FieldBits bits;
+};
+EncodedTrack encode_vector_track(const VectorTrackInput& input);
+EncodedTrack encode_constant_vector(Vec3d v);  // 3 float params
+VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind);
+
+// Shared pieces of the velocity codecs.
+namespace velocity_detail {
+// Axis and angle (shortest path, angle in [0, π]) turning `from` into `to` in from's frame.
+void fit(Quatd from, Quatd to, Vec3d& axis, double& angle);
+void write_velocity(quant::BitWriter& out, Vec3d axis, double angle, double angle_extent, const FieldBits& bits);
+void read_velocity(const quant::BitReader& in, uint64_t offset, double angle_extent, const FieldBits& bits,
+                   Vec3d& axis, double& angle);
+inline int velocity_bits(const FieldBits& bits) { return 2 * bits.b[1] + bits.b[2]; }
+inline int pose_bits(const FieldBits& bits) { return 2 + 3 * bits.b[0]; }
+}  // namespace velocity_detail
+
+}  // namespace vela::codec

@@ -1,0 +1,223 @@
+// Context: construction (pool layout), invalidation and the refresh of stale lanes.
+#include <algorithm>
+#include <cstring>
+#include <limits>
+#include <new>
+#include <string>
+
+#include "runtime/context_state.h"
+#include "runtime/frame_position.h"
+#include "runtime/segment_fetch.h"
+#include "simd/dispatch.h"
+#include "vela/error.h"
+
+namespace vela {
+namespace runtime {
+
+void AlignedDelete::operator()(std::byte* p) const { ::operator delete[](p, std::align_val_t(64)); }
+
+AlignedBytes allocate_aligned(size_t bytes) {
+  return AlignedBytes(static_cast<std::byte*>(::operator new[](bytes, std::align_val_t(64))));
+}
+
+namespace {
+
+constexpr int32_t kNever = std::numeric_limits<int32_t>::max();
+constexpr size_t kRotationStreams = 17;  // a4 b4 c3 d3 rate frame0 frame1
+constexpr size_t kVectorStreams = 8;     // value3 velocity3 frame0 frame1
+constexpr size_t kStreams = kRotationStreams + 2 * kVectorStreams;
+
+// Stream k starts at k·stride: a whole number of cache lines plus one, so that
+// streams of 1024·m joints do not all share their address modulo 4096.
+size_t stream_stride(size_t padded) { return (padded * 4 + 63) / 64 * 64 + 64; }
+
+int32_t to_frame(uint32_t frame) { return frame >= uint32_t(kNever) ? kNever : int32_t(frame); }
+
+void fill(float* p, size_t n, float v) {
+  for (size_t i = 0; i < n; ++i) p[i] = v;
+}
+void fill(int32_t* p, size_t n, int32_t v) {
+  for (size_t i = 0; i < n; ++i) p[i] = v;
+}
+
+bool animated_channel(const std::vector<TrackHeader>& tracks) {
+  for (const TrackHeader& t : tracks)
+    if (t.kind == TrackKind::animated) return true;
+  return false;
+}
+
+void write_rotation(Context::State& s, size_t j, const RotationSegment& seg) {
+  RotationStore& r = s.rotation;
+  const Codec codec = s.clip->codec;
+  r.frame0[j] = to_frame(seg.frame0);
+  r.frame1[j] = to_frame(seg.frame1);
+  if (codec == Codec::expmap) {
+    for (int c = 0; c < 3; ++c) {
+      r.c[c][j] = float(seg.v0[c]);
+      r.d[c][j] = float(seg.delta[c]);
+    }
+    return;
+  }
+  const Quatd& q = seg.q;
+  if (codec == Codec::keyframe) {
+    const Quatd q1 = seg.frame1 == kForever ? q : seg.q1;
+    for (int c = 0; c < 4; ++c) {
+      r.a[c][j] = float(q[c]);
+      r.b[c][j] = float(q1[c]);
+    }
+    r.rate[j] = seg.frame1 == kForever || seg.frame1 <= seg.frame0 ? 0.0f : float(1.0 / (seg.frame1 - seg.frame0));
+    return;
+  }
+  // Velocity codecs: e = q ⊗ (axis, 0), 90° from q in 4D, in double before rounding.
+  const Quatd e = q * Quatd(seg.axis.x, seg.axis.y, seg.axis.z, 0.0);
+  for (int c = 0; c < 4; ++c) {
+    r.a[c][j] = float(q[c]);
+    r.b[c][j] = float(e[c]);
+  }
+  for (int c = 0; c < 3; ++c) r.c[c][j] = float(seg.axis[c]);
+  r.rate[j] = float(seg.speed * 0.5);
+}
+
+void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
+  v.frame0[j] = to_frame(seg.frame0);
+  v.frame1[j] = to_frame(seg.frame1);
+  for (int c = 0; c < 3; ++c) {
+    v.value[c][j] = float(seg.value[c]);
+    v.velocity[c][j] = float(seg.velocity[c]);
+  }
+}
+
+bool stale(const int32_t* frame0, const int32_t* frame1, size_t j, int32_t frame) {
+  return frame < frame0[j] || frame >= frame1[j];
+}
+
+// Calls load(j) for every real joint whose lane in (frame0, frame1) is stale.
+template <class Load>
+void refresh_channel(Context::State& s, const int32_t* frame0, const int32_t* frame1, int32_t frame, Load load) {
+  const size_t blocks = s.kernels->find_stale(frame0, frame1, s.padded, frame, s.stale_blocks.data());
+  for (size_t b = 0; b < blocks; ++b) {
+    const size_t first = size_t(s.stale_blocks[b]) * simd::kBlock;
+    const size_t last = std::min(first + simd::kBlock, s.joints);
+    for (size_t j = first; j < last; ++j)
+      if (stale(frame0, frame1, j, frame)) load(j);
+  }
+}
+
+}  // namespace
+}  // namespace runtime
+
+using namespace runtime;
+
+void Context::State::invalidate() {
+  // frame0 = 1 > frame1 = 0 is stale for every frame; padding lanes never are.
+  for (int32_t* f0 : {rotation.frame0, translation.frame0, scale.frame0}) {
+    fill(f0, joints, 1);
+    fill(f0 + joints, padded - joints, 0);
+  }
+  for (int32_t* f1 : {rotation.frame1, translation.frame1, scale.frame1}) {
+    fill(f1, joints, 0);
+    fill(f1 + joints, padded - joints, kNever);
+  }
+  for (RotationSegment& seg : rotation_segments) seg = RotationSegment{};
+}
+
+void Context::State::prepare(double time) {
+  const FramePosition pos = frame_position(*clip, time);
+  const int32_t frame = int32_t(pos.frame);
+  refresh_channel(*this, rotation.frame0, rotation.frame1, frame, [&](size_t j) {
+    RotationSegment& cached = rotation_segments[j];
+    cached = fetch_rotation(*clip, uint32_t(j), pos.frame, &cached);
+    write_rotation(*this, j, cached);
+  });
+  refresh_channel(*this, translation.frame0, translation.frame1, frame, [&](size_t j) {
+    write_vector(translation, j, fetch_translation(*clip, uint32_t(j), pos.frame));
+  });
+  refresh_channel(*this, scale.frame0, scale.frame1, frame, [&](size_t j) {
+    write_vector(scale, j, fetch_scale(*clip, uint32_t(j), pos.frame));
+  });
+  args.frame = frame;
+  args.frac = float(pos.frac);
+}
+
+Context::Context(const CompressedClip& clip) : Context(clip, clip.variant, default_isa()) {}
+
+Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(std::make_unique<State>()) {
+  check_clip_shape(clip);
+  if (!variant_supports(clip.codec, variant))
+    throw Error(std::string("decoder variant '") + variant_name(variant) + "' cannot play the " +
+                codec_name(clip.codec) + " codec (default for it: " + variant_name(default_variant(clip.codec)) +
+                ")");
+  if (!isa_supported(isa))
+    throw Error(std::string("instruction set '") + isa_name(isa) +
+                "' is not supported by this CPU or operating system (best supported: " + isa_name(best_isa()) + ")");
+  State& s = *state_;
+  s.clip = &clip;
+  s.variant = variant;
+  s.isa = isa;
+  s.kernels = &simd::kernels_for(isa);
+  s.joints = clip.num_joints();
+  s.padded = (s.joints + simd::kBlock - 1) / simd::kBlock * simd::kBlock;
+  if (s.padded == 0) s.padded = simd::kBlock;
+  const size_t stride = stream_stride(s.padded);
+  s.pool = allocate_aligned(stride * kStreams);
+  std::memset(s.pool.get(), 0, stride * kStreams);
+  size_t next = 0;
+  const auto floats = [&] { return reinterpret_cast<float*>(s.pool.get() + stride * next++); };
+  const auto ints = [&] { return reinterpret_cast<int32_t*>(s.pool.get() + stride * next++); };
+  RotationStore& r = s.rotation;
+  for (float*& p : r.a) p = floats();
+  for (float*& p : r.b) p = floats();
+  for (float*& p : r.c) p = floats();
+  for (float*& p : r.d) p = floats();
+  r.rate = floats();
+  r.frame0 = ints();
+  r.frame1 = ints();
+  for (VectorStore* v : {&s.translation, &s.scale}) {
+    for (float*& p : v->value) p = floats();
+    for (float*& p : v->velocity) p = floats();
+    v->frame0 = ints();
+    v->frame1 = ints();
+  }
+  fill(r.a[3], s.padded, 1.0f);  // padding lanes: identity rotations
+  fill(s.scale.value[0], s.padded, 1.0f);
+  fill(s.scale.value[1], s.padded, 1.0f);
+  fill(s.scale.value[2], s.padded, 1.0f);
+
+  simd::SampleArgs& a = s.args;
+  for (int c = 0; c < 4; ++c) {
+    a.rotation.a[c] = r.a[c];
+    a.rotation.b[c] = r.b[c];
+  }
+  for (int c = 0; c < 3; ++c) {
+    a.rotation.c[c] = r.c[c];
+    a.rotation.d[c] = r.d[c];
+  }
+  a.rotation.rate = r.rate;
+  a.rotation.frame0 = r.frame0;
+  const auto bind = [](simd::VectorStreams& out, const VectorStore& v, bool animated) {
+    for (int c = 0; c < 3; ++c) {
+      out.value[c] = v.value[c];
+      out.velocity[c] = v.velocity[c];
+    }
+    out.frame0 = v.frame0;
+    out.animated = animated;
+  };
+  bind(a.translation, s.translation, animated_channel(clip.translations));
+  bind(a.scale, s.scale, animated_channel(clip.scales));
+  a.count = s.joints;
+
+  s.rotation_segments.resize(s.joints);
+  s.stale_blocks.resize(s.padded / simd::kBlock);
+  s.invalidate();
+}
+
+Context::~Context() = default;
+Context::Context(Context&&) noexcept = default;
+Context& Context::operator=(Context&&) noexcept = default;
+
+Variant Context::variant() const { return state_->variant; }
+Isa Context::isa() const { return state_->isa; }
+const CompressedClip& Context::clip() const { return *state_->clip; }
+void Context::reset() { state_->invalidate(); }
+
+}  // namespace vela

@@ -1,0 +1,66 @@
+// Context::State: one instance's cached segment constants, in one aligned pool of
+// structure-of-arrays streams that the kernels read directly.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "simd/kernels.h"
+#include "vela/runtime.h"
+#include "vela/segment.h"
+
+namespace vela {
+
+namespace runtime {
+
+// 64-byte aligned bytes, freed with the matching aligned delete.
+struct AlignedDelete {
+  void operator()(std::byte* p) const;
+};
+using AlignedBytes = std::unique_ptr<std::byte[], AlignedDelete>;
+AlignedBytes allocate_aligned(size_t bytes);
+
+// Writable views of one track kind's streams (the kernels get const views).
+struct RotationStore {
+  float* a[4];
+  float* b[4];
+  float* c[3];
+  float* d[3];
+  float* rate;
+  int32_t* frame0;
+  int32_t* frame1;
+};
+struct VectorStore {
+  float* value[3];
+  float* velocity[3];
+  int32_t* frame0;
+  int32_t* frame1;
+};
+
+}  // namespace runtime
+
+struct Context::State {
+  const CompressedClip* clip = nullptr;
+  Variant variant = Variant::slerp180_poly7;
+  Isa isa = Isa::scalar;
+  const simd::KernelTable* kernels = nullptr;
+  size_t joints = 0;
+  size_t padded = 0;  // joints rounded up to simd::kBlock
+
+  runtime::AlignedBytes pool;
+  runtime::RotationStore rotation{};
+  runtime::VectorStore translation{}, scale{};
+  simd::SampleArgs args;  // streams bound once; frame and outputs set per call
+
+  std::vector<RotationSegment> rotation_segments;  // per joint, for the chained codec's decoder
+  std::vector<uint32_t> stale_blocks;              // scratch of find_stale
+
+  // Refreshes every stale lane for `frame` and sets args.frame/frac.
+  void prepare(double time);
+  // Marks every joint stale.
+  void invalidate();
+};
+
+}  // namespace vela

@@ -1,0 +1,30 @@
+// Compressed synthetic clips for the runtime tests (built once per process).
+#pragma once
+
+#include <map>
+#include <tuple>
+
+#include "vela/compress.h"
+#include "vela/synthetic.h"
+
+namespace vela::testing {
+
+inline const CompressedClip& compressed_synthetic(Codec codec, uint32_t joints = 17, uint32_t samples = 48) {
+  static std::map<std::tuple<Codec, uint32_t, uint32_t>, CompressedClip> cache;
+  const auto key = std::make_tuple(codec, joints, samples);
+  auto it = cache.find(key);
+  if (it != cache.end()) return it->second;
+  SyntheticClipSettings synth;
+  synth.joints = joints;
+  synth.samples = samples;
+  synth.sample_rate = 30;
+  synth.seed = joints * 7 + uint32_t(codec);
+  const RawClip raw = make_synthetic_clip(synth);
+  CompressSettings settings;
+  settings.codec = codec;
+  settings.variant = default_variant(codec);
+  settings.error = 0.05;
+  return cache.emplace(key, compress(raw, settings).clip).first->second;
+}
+
+}  // namespace vela::testing

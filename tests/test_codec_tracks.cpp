@@ -1,0 +1,201 @@
+// The codecs one track at a time: keys decode to what the encoder fitted, the
+// chained poses are the encoder's bit for bit (with and without `previous`), the
+// segment models reach the source at every key, and names round-trip.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "codec/chain_math.h"
+#include "codec/codecs.h"
+#include "vela/compressed_clip.h"
+#include "vela/error.h"
+#include "vela/segment.h"
+
+namespace vela {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+// A smooth random rotation track with some fast stretches.
+std::vector<Quatd> wavy_track(uint32_t samples, uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  const Vec3d a{unit(rng), unit(rng), unit(rng)}, b{unit(rng), unit(rng), unit(rng)};
+  std::vector<Quatd> q(samples);
+  for (uint32_t s = 0; s < samples; ++s) {
+    const double t = double(s) / 10.0;
+    q[s] = quat_exp(a * std::sin(t) * 2.0 + b * std::cos(1.7 * t) * 1.5);
+    if (s % 3 == 1) q[s] = -q[s];  // sign flips must not matter
+  }
+  return q;
+}
+
+std::vector<uint32_t> every_nth(uint32_t samples, uint32_t n) {
+  std::vector<uint32_t> frames;
+  for (uint32_t f = 0; f + 1 < samples; f += n) frames.push_back(f);
+  frames.push_back(samples - 1);
+  return frames;
+}
+
+bool same_bits(Quatd a, Quatd b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+codec::RotationTrackInput input_for(const std::vector<Quatd>& q, const std::vector<uint32_t>& frames,
+                                    codec::FieldBits bits) {
+  codec::RotationTrackInput in;
+  in.samples = q;
+  in.frames = frames;
+  in.bits = bits;
+  in.anchor_keys = 5;
+  in.anchor_frames = 1e9;
+  return in;
+}
+
+TEST(CodecTracks, ChainedDecodeIsTheEncodersChainBitForBit) {
+  const uint32_t samples = 400;
+  const std::vector<Quatd> q = wavy_track(samples, 7);
+  const std::vector<uint32_t> frames = every_nth(samples, 3);
+  std::vector<Quatd> encoder_poses;
+  const codec::EncodedTrack track = codec::encode_rotation_track(
+      Codec::velocity_chained, input_for(q, frames, {{14, 12, 12}}), &encoder_poses);
+  ASSERT_EQ(encoder_poses.size(), frames.size() - 1);
+  ASSERT_GT(track.anchors.size(), 10u);
+  const codec::TrackView view = track.view(samples, Codec::velocity_chained);
+  RotationSegment previous;
+  for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
+    const RotationSegment seeked = codec::decode_velocity_chained_key(view, k, nullptr);
+    const RotationSegment chained = codec::decode_velocity_chained_key(view, k, k > 0 ? &previous : nullptr);
+    EXPECT_TRUE(same_bits(seeked.q, encoder_poses[k])) << "key " << k;
+    EXPECT_TRUE(same_bits(chained.q, encoder_poses[k])) << "key " << k;
+    EXPECT_EQ(seeked.speed, chained.speed);
+    previous = chained;
+  }
+}
+
+TEST(CodecTracks, ChainedErrorDoesNotAccumulate) {
+  const uint32_t samples = 2000;
+  const std::vector<Quatd> q = wavy_track(samples, 3);
+  const std::vector<uint32_t> frames = every_nth(samples, 1);
+  codec::RotationTrackInput in = input_for(q, frames, {{16, 12, 12}});
+  in.anchor_keys = 100000;  // one anchor: the chain runs 2000 keys
+  std::vector<Quatd> poses;
+  codec::encode_rotation_track(Codec::velocity_chained, in, &poses);
+  double worst = 0;
+  for (size_t k = 0; k < poses.size(); ++k) worst = std::max(worst, angle_between(poses[k], q[frames[k]]));
+  // One velocity's quantization (12-bit axis and angle), not 2000 of them.
+  EXPECT_LT(worst, 2e-3);
+}
+
+TEST(CodecTracks, EveryCodecReachesTheSourceAtItsKeys) {
+  const uint32_t samples = 120;
+  const std::vector<Quatd> q = wavy_track(samples, 11);
+  const std::vector<uint32_t> frames = every_nth(samples, 2);
+  for (const Codec codec : {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe}) {
+    const codec::FieldBits bits = codec::max_rotation_bits(codec);
+    const codec::EncodedTrack track = codec::encode_rotation_track(codec, input_for(q, frames, bits));
+    const codec::TrackView view = track.view(samples, codec);
+    ASSERT_EQ(track.bits.bit_size(), track_payload_bits(codec, true, track.header)) << codec_name(codec);
+    const RotationSegment* previous = nullptr;
+    RotationSegment s;
+    for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
+      s = codec::decode_rotation(view, frames[k], Quatd::identity(), previous);
+      previous = &s;
+      ASSERT_EQ(s.frame0, frames[k]);
+      ASSERT_EQ(s.frame1, frames[k + 1]);
+      const double span = double(s.frame1 - s.frame0);
+      Quatd start, end;
+      switch (codec) {
+        case Codec::velocity:
+        case Codec::velocity_chained:
+          EXPECT_GE(s.speed, 0.0);
+          EXPECT_LE(s.speed * span, kPi + 1e-12);
+          start = evaluate_velocity(s, 0), end = evaluate_velocity(s, span);
+          break;
+        case Codec::expmap:
+          EXPECT_LE(length(s.v0), 2 * kPi);
+          EXPECT_LE(length(s.v0 + s.delta * span), 2 * kPi);
+          start = evaluate_expmap(s, 0), end = evaluate_expmap(s, span);
+          break;
+        case Codec::keyframe: start = evaluate_keyframe(s, 0), end = evaluate_keyframe(s, span); break;
+      }
+      EXPECT_LT(angle_between(start, q[frames[k]]), 1e-5) << codec_name(codec) << " key " << k;
+      EXPECT_LT(angle_between(end, q[frames[k + 1]]), 1e-5) << codec_name(codec) << " key " << k;
+    }
+  }
+}
+
+TEST(CodecTracks, ExpmapStaysWithinTwoPiOnASpinningTrack) {
+  // Three turns about one axis over 90 samples: continuous logs grow past 2π.
+  const uint32_t samples = 91;
+  std::vector<Quatd> q(samples);
+  for (uint32_t s = 0; s < samples; ++s) q[s] = from_axis_angle(Vec3d{0, 0.6, 0.8}, 6 * kPi * s / 90.0);
+  const std::vector<uint32_t> frames = every_nth(samples, 3);
+  const codec::EncodedTrack track =
+      codec::encode_rotation_track(Codec::expmap, input_for(q, frames, codec::max_rotation_bits(Codec::expmap)));
+  const codec::TrackView view = track.view(samples, Codec::expmap);
+  for (uint32_t f = 0; f < samples; ++f) {
+    const RotationSegment s = codec::decode_rotation(view, f, Quatd::identity(), nullptr);
+    const double u = double(f - s.frame0);
+    EXPECT_LE(length(s.v0 + s.delta * u), 2 * kPi) << f;
+    // A 6° step per frame, lerped over 3 frames: within a small fraction of it.
+    EXPECT_LT(angle_between(evaluate_expmap(s, u), q[f]), 1e-3) << f;
+  }
+}
+
+TEST(CodecTracks, VectorTracksHandleZeroAndNegativeValues) {
+  const uint32_t samples = 50;
+  std::vector<Vec3d> v(samples);
+  for (uint32_t s = 0; s < samples; ++s) v[s] = {1.0 - s / 10.0, 0.0, -2.0 * s};
+  codec::VectorTrackInput in;
+  in.samples = v;
+  const std::vector<uint32_t> frames = every_nth(samples, 1);
+  in.frames = frames;
+  in.bits = {{20, 0, 20}};  // y is constant: 0 bits decode its range minimum
+  const codec::EncodedTrack track = codec::encode_vector_track(in);
+  const codec::TrackView view = track.view(samples, Codec::velocity);
+  for (uint32_t f = 0; f < samples; ++f) {
+    const VectorSegment s = codec::decode_vector(view, f, {9, 9, 9});
+    EXPECT_LT(distance(evaluate_vector(s, double(f - s.frame0)), v[f]), 1e-4) << f;
+  }
+}
+
+TEST(CodecTracks, ConstantAndBindSegmentsAreComplete) {
+  const Quatd q = normalize(Quatd(0.1, 0.2, 0.3, 0.9));
+  const codec::EncodedTrack track = codec::encode_constant_rotation(q);
+  const codec::TrackView view = track.view(10, Codec::velocity);
+  const RotationSegment s = codec::decode_rotation(view, 5, Quatd::identity(), nullptr);
+  EXPECT_EQ(s.frame1, UINT32_MAX);
+  EXPECT_EQ(s.speed, 0.0);
+  EXPECT_LT(angle_between(s.q, q), 1e-6);
+  EXPECT_LT(angle_between(s.q1, q), 1e-6);
+  EXPECT_LT(angle_between(quat_exp(s.v0), q), 1e-6);
+  EXPECT_EQ(length(s.delta), 0.0);
+}
+
+TEST(CodecTracks, ChainSinCosMatchesLibm) {
+  for (double x = 0; x <= kPi / 2; x += 0.001) {
+    double s = 0, c = 0;
+    codec::chain_sincos(x, s, c);
+    EXPECT_NEAR(s, std::sin(x), 4e-16);
+    EXPECT_NEAR(c, std::cos(x), 4e-16);
+  }
+}
+
+TEST(CodecNames, RoundTripAndReject) {
+  for (const Codec c : {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe}) {
+    EXPECT_EQ(parse_codec(codec_name(c)), c);
+    EXPECT_TRUE(variant_supports(c, default_variant(c)));
+  }
+  EXPECT_EQ(parse_codec("velocity_chained"), Codec::velocity_chained);
+  EXPECT_EQ(parse_variant("slerp180-poly7"), Variant::slerp180_poly7);
+  EXPECT_EQ(parse_variant("expmap_sincos"), Variant::expmap_sincos);
+  EXPECT_THROW(parse_codec("zip"), Error);
+  EXPECT_THROW(parse_variant("fast"), Error);
+  EXPECT_FALSE(variant_supports(Codec::keyframe, Variant::onlerp));
+  EXPECT_FALSE(variant_supports(Codec::expmap, Variant::nlerp));
+}
+
+}  // namespace
+}  // namespace vela

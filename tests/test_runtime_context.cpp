@@ -1,0 +1,194 @@
+// Context + sample(): every codec × variant × supported ISA against sample_reference,
+// every access pattern against a freshly built context, outputs that stop at the
+// last joint, and the errors a caller can provoke.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "runtime_test_clips.h"
+#include "vela/error.h"
+#include "vela/runtime.h"
+
+namespace vela {
+namespace {
+
+constexpr Codec kCodecs[] = {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe};
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
+constexpr Variant kVariants[] = {Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5,
+                                 Variant::slerp180_poly7,  Variant::onlerp,          Variant::expmap_poly,
+                                 Variant::expmap_sincos,   Variant::nlerp};
+constexpr float kCanary = -12345.5f;
+
+double bound(Variant v) {
+  if (v == Variant::slerp180_poly5) return 3e-4;
+  if (v == Variant::onlerp) return 1e-3;
+  return 2e-6;
+}
+
+double relative_error(Vec3f got, Vec3d want) {
+  const Vec3d d = Vec3d(got) - want;
+  return std::max({std::fabs(d.x), std::fabs(d.y), std::fabs(d.z)}) /
+         std::max({1.0, std::fabs(want.x), std::fabs(want.y), std::fabs(want.z)});
+}
+
+std::vector<double> probe_times(const CompressedClip& clip, uint32_t random, uint32_t seed) {
+  std::vector<double> times;
+  for (uint32_t i = 0; i < clip.num_samples; ++i) times.push_back(i / clip.sample_rate);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> any(-0.1, clip.duration() + 0.1);  // includes clamped times
+  for (uint32_t i = 0; i < random; ++i) times.push_back(any(rng));
+  return times;
+}
+
+bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
+}
+
+TEST(RuntimeContext, EveryCodecVariantAndIsaMatchesTheReference) {
+  for (const Codec codec : kCodecs) {
+    const CompressedClip& clip = testing::compressed_synthetic(codec);
+    const std::vector<double> times = probe_times(clip, 64, 3);
+    std::vector<Transformd> exact(clip.num_joints());
+    for (const Isa isa : kIsas) {
+      if (!isa_supported(isa)) continue;
+      for (const Variant variant : kVariants) {
+        if (!variant_supports(codec, variant)) continue;
+        Context context(clip, variant, isa);
+        std::vector<Transformf> pose(clip.num_joints());
+        double max_angle = 0, max_vector = 0;
+        for (const double t : times) {
+          sample(context, t, pose);
+          sample_reference(clip, t, exact);
+          for (size_t j = 0; j < pose.size(); ++j) {
+            max_angle = std::max(max_angle, angle_between(normalize(Quatd(pose[j].rotation)), exact[j].rotation));
+            max_vector = std::max({max_vector, relative_error(pose[j].translation, exact[j].translation),
+                                   relative_error(pose[j].scale, exact[j].scale)});
+          }
+        }
+        std::printf("[ bounds ] %-16s %-7s %-16s max_angle %.3g rad, max_vector_relative %.3g\n",
+                    codec_name(codec), isa_name(isa), variant_name(variant), max_angle, max_vector);
+        EXPECT_LE(max_angle, bound(variant)) << codec_name(codec) << " " << isa_name(isa) << " "
+                                             << variant_name(variant);
+        EXPECT_LE(max_vector, 1e-5) << codec_name(codec) << " " << isa_name(isa) << " " << variant_name(variant);
+      }
+    }
+  }
+}
+
+// Forward, backward, looping and random playback with one context give exactly the
+// pose a fresh context gives at the same time (a fresh one refreshes every lane).
+TEST(RuntimeContext, CachedSegmentsNeverChangeTheResult) {
+  for (const Codec codec : kCodecs) {
+    const CompressedClip& clip = testing::compressed_synthetic(codec);
+    const double d = clip.duration();
+    std::vector<double> times;
+    for (int i = 0; i <= 90; ++i) times.push_back(d * i / 90.0);                 // forward
+    for (int i = 90; i >= 0; --i) times.push_back(d * i / 90.0);                 // backward
+    for (int i = 0; i < 120; ++i) times.push_back(std::fmod(i / 45.0, d));       // looping
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> any(0.0, d);
+    for (int i = 0; i < 60; ++i) times.push_back(any(rng));                       // seeks
+    for (const Isa isa : {Isa::scalar, best_isa()}) {
+      Context playing(clip, default_variant(codec), isa);
+      std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+      for (const double t : times) {
+        sample(playing, t, a);
+        Context fresh(clip, default_variant(codec), isa);
+        sample(fresh, t, b);
+        ASSERT_TRUE(same_bits(a, b)) << codec_name(codec) << " " << isa_name(isa) << " t=" << t;
+      }
+      playing.reset();
+      sample(playing, times.back(), a);
+      EXPECT_TRUE(same_bits(a, b));
+    }
+  }
+}
+
+TEST(RuntimeContext, JointCountsThatAreNotMultiplesOfTheWidth) {
+  for (const uint32_t joints : {1u, 3u, 17u, 31u, 44u, 63u, 257u}) {
+    const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity, joints, 12);
+    const size_t n = clip.num_joints();
+    ASSERT_EQ(n, joints);
+    std::vector<Transformd> exact(n);
+    for (const Isa isa : kIsas) {
+      if (!isa_supported(isa)) continue;
+      Context context(clip, Variant::slerp180_poly7, isa);
+      std::vector<Transformf> aos(n + 2, Transformf({kCanary, kCanary, kCanary, kCanary},
+                                                    {kCanary, kCanary, kCanary}, {kCanary, kCanary, kCanary}));
+      std::vector<std::vector<float>> streams(10, std::vector<float>(n + 3, kCanary));
+      PoseSoA soa;
+      for (int c = 0; c < 4; ++c) soa.rotation[c] = streams[c].data();
+      for (int c = 0; c < 3; ++c) soa.translation[c] = streams[4 + c].data(), soa.scale[c] = streams[7 + c].data();
+      soa.capacity = n;
+      for (const double t : {0.0, 0.13, 0.2, clip.duration()}) {
+        sample(context, t, std::span<Transformf>(aos.data(), n));
+        sample(context, t, soa);
+        sample_reference(clip, t, exact);
+        for (size_t j = n; j < aos.size(); ++j) ASSERT_EQ(aos[j].rotation.x, kCanary);
+        for (const auto& s : streams)
+          for (size_t j = n; j < s.size(); ++j) ASSERT_EQ(s[j], kCanary) << "SoA write past capacity";
+        for (size_t j = 0; j < n; ++j) {
+          ASSERT_EQ(streams[0][j], aos[j].rotation.x);
+          ASSERT_EQ(streams[9][j], aos[j].scale.z);
+          ASSERT_LE(angle_between(normalize(Quatd(aos[j].rotation)), exact[j].rotation), 2e-6);
+        }
+      }
+    }
+  }
+}
+
+TEST(RuntimeContext, ErrorsSayWhatIsWrong) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity);
+  EXPECT_THROW(Context(clip, Variant::nlerp, Isa::scalar), Error);
+  EXPECT_THROW(parse_isa("avx3"), Error);
+  EXPECT_EQ(parse_isa("avx2"), Isa::avx2);
+  for (const Isa isa : kIsas)
+    if (!isa_supported(isa)) {
+      EXPECT_THROW(Context(clip, Variant::slerp180_poly7, isa), Error);
+    }
+  Context context(clip, Variant::slerp180_poly7, Isa::scalar);
+  std::vector<Transformf> small(clip.num_joints() - 1);
+  EXPECT_THROW(sample(context, 0.0, small), Error);
+  PoseSoA soa;
+  soa.capacity = clip.num_joints();
+  EXPECT_THROW(sample(context, 0.0, soa), Error);  // null streams
+  std::vector<Transformd> exact(1);
+  EXPECT_THROW(sample_reference(clip, 0.0, exact), Error);
+}
+
+TEST(RuntimeContext, VelaIsaSelectsOrRefuses) {
+  const char* saved = std::getenv("VELA_ISA");
+  const std::string keep = saved ? saved : "";
+  setenv("VELA_ISA", "scalar", 1);
+  EXPECT_EQ(default_isa(), Isa::scalar);
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity);
+  EXPECT_EQ(Context(clip).isa(), Isa::scalar);
+  EXPECT_EQ(Context(clip).variant(), clip.variant);
+  setenv("VELA_ISA", "avx9000", 1);
+  EXPECT_THROW(default_isa(), Error);
+  for (const Isa isa : kIsas) {
+    if (isa_supported(isa)) continue;
+    setenv("VELA_ISA", isa_name(isa), 1);
+    try {
+      default_isa();
+      ADD_FAILURE() << "unsupported " << isa_name(isa) << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find("not support"), std::string::npos) << e.what();
+    }
+  }
+  if (saved) {
+    setenv("VELA_ISA", keep.c_str(), 1);
+  } else {
+    unsetenv("VELA_ISA");
+  }
+  EXPECT_EQ(default_isa(), saved ? parse_isa(keep) : best_isa());
+  EXPECT_TRUE(isa_supported(Isa::scalar));
+  EXPECT_TRUE(isa_supported(best_isa()));
+}
+
+}  // namespace
+}  // namespace vela

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Instructions per pose of one decoder, counted by callgrind (repeatable, unlike
+# timings on a shared machine). Only the calls to vela::sample are counted.
+#
+#   tools/callgrind_pose.sh FILE.vela ISA VARIANT [MODE] [POSES]
+#   VELA=build/prof/vela tools/callgrind_pose.sh clip.vela avx2 slerp180-poly7 sequential 2000
+#
+# ISA: scalar, sse2, sse41 or avx2 (valgrind cannot run AVX-512). Prints the
+# instructions (Ir) per pose and per joint, then the functions they are spent in.
+# A VELA_PROFILE=ON build (-g -fno-omit-frame-pointer) names them best.
+set -euo pipefail
+if [[ $# -lt 3 ]]; then
+  sed -n '2,10p' "$0" >&2
+  exit 2
+fi
+file=$1 isa=$2 variant=$3 mode=${4:-sequential} poses=${5:-2000}
+vela=${VELA:-build/dev/vela}
+if [[ $isa == avx512 ]]; then
+  echo "callgrind_pose.sh: valgrind cannot run AVX-512; use perf stat or the benchmark suite" >&2
+  exit 2
+fi
+command -v valgrind >/dev/null || { echo "callgrind_pose.sh: valgrind not found" >&2; exit 2; }
+[[ -x $vela ]] || { echo "callgrind_pose.sh: no vela tool at '$vela' (set VELA=path)" >&2; exit 2; }
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+VELA_ISA=$isa valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" \
+  --toggle-collect='vela::sample(*' \
+  "$vela" bench "$file" --isa "$isa" --variant "$variant" --mode "$mode" --poses "$poses" --json \
+  >"$work/bench.json" 2>"$work/valgrind.log" || { cat "$work/valgrind.log" >&2; exit 1; }
+
+python3 - "$work/bench.json" "$work/cg.out" "$isa" "$variant" "$mode" <<'PY'
+import json, re, subprocess, sys
+bench = json.load(open(sys.argv[1]))
+r = bench["results"][0]
+calls = r["warmup_poses"] + r["poses_per_repetition"] * r["repetitions"]
+total = 0
+for line in open(sys.argv[2]):
+    m = re.match(r"(?:summary|totals):\s+(\d+)", line)
+    if m:
+        total = int(m.group(1))
+joints = r["joints"]
+print(f"{bench['clip']} ({joints} joints, {bench['codec']}), {sys.argv[3]} {sys.argv[4]} {sys.argv[5]}: "
+      f"{total / calls:.0f} instructions per pose, {total / calls / joints:.1f} per joint ({calls} poses)")
+annotate = subprocess.run(["callgrind_annotate", "--threshold=98", sys.argv[2]], capture_output=True, text=True).stdout
+rows = [l for l in annotate.splitlines() if re.match(r"\s*[\d,]+ \(", l)]
+for l in rows[1:12]:
+    count = int(l.split()[0].replace(",", ""))
+    name = l.split(")", 1)[1].strip()
+    print(f"  {count / calls:8.0f} per pose  {name[:110]}")
+PY
