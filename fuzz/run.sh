@@ -8,15 +8,17 @@
 # gets small shared clips (from $VELA_DATA_DIR, default ../shared/data) and every
 # file of tests/fuzz_regressions/<target>/; the corpus is kept between runs. Each
 # target then fuzzes for SECONDS in total (restarted after a finding, at most
-# MAX_RUNS times). Every finding (crash, leak, timeout, out-of-memory) is copied to
-# tests/fuzz_regressions/<target>/ with a .note holding the sanitizer report, so
-# that tests/test_fuzz_regressions.cpp replays it. Exit status: 0 when no target
+# MAX_RUNS times). Every finding (crash, leak, timeout, out-of-memory) with a new
+# cause is copied to tests/fuzz_regressions/<target>/ with a .note holding the
+# sanitizer report, so that tests/test_fuzz_regressions.cpp replays it; the
+# count printed per target is of distinct causes. Exit status: 0 when no target
 # found anything, 1 otherwise, 2 for a usage or build problem.
 set -euo pipefail
 
 # Targets to run, each built from fuzz/<target>.cpp (keep in step with
 # VELA_FUZZ_TARGETS in fuzz/CMakeLists.txt). A target may have a seed_<target>
-# function below; without one it starts from its regression files only.
+# function below (without one it starts from its regression files only) and a
+# libFuzzer dictionary fuzz/<target>.dict.
 TARGETS=(fuzz_acl_sjson fuzz_bvh fuzz_vela_loader)
 MAX_RUNS=${MAX_RUNS:-5}
 
@@ -64,15 +66,36 @@ seed_fuzz_bvh() {
 }
 
 # ---- one target ----------------------------------------------------------------
-# Copies every artifact of `artifacts` to the target's regression folder, with a
-# note; prints how many there were.
+# The line that identifies a finding's cause (sanitizer summary, or libFuzzer's
+# verdict for deadly signals, timeouts and out-of-memory).
+finding_key() {
+  grep -m1 -E '^SUMMARY: ' "$1" || grep -m1 -E '^==[0-9]+== ERROR: libFuzzer' "$1" | sed 's/^==[0-9]*==//' ||
+    echo "unknown finding"
+}
+
+# Copies each artifact of `artifacts` to the target's regression folder with a
+# note, unless its cause (finding_key) was already saved in this invocation; drops
+# the artifact from the corpus (a crashing seed would stop every restart at once).
+# Prints the number of new causes.
 save_findings() {
-  local target=$1 artifacts=$2 log=$3 count=0 file name
+  local target=$1 artifacts=$2 log=$3 corpus=$4 count=0 file name key seed
   mkdir -p "$REGRESSIONS/$target"
   for file in "$artifacts"/*; do
     [[ -f $file ]] || continue
     name=$(basename "$file")
-    [[ $name == slow-unit-* ]] && continue  # slow but within -timeout: not a finding
+    if [[ $name == slow-unit-* ]]; then  # slow but within -timeout: not a finding
+      rm -f "$file"
+      continue
+    fi
+    for seed in "$corpus"/*; do
+      if cmp -s "$seed" "$file"; then rm -f "$seed"; fi
+    done
+    key="$target: $(finding_key "$log")"
+    if grep -qxF "$key" "$BUILD/findings.txt" 2>/dev/null; then
+      rm -f "$file"
+      continue
+    fi
+    echo "$key" >>"$BUILD/findings.txt"
     cp "$file" "$REGRESSIONS/$target/$name"
     {
       echo "Found by fuzz/run.sh ($target) on $(date -u +%Y-%m-%dT%H:%M:%SZ), $(wc -c <"$file") bytes."
@@ -93,7 +116,7 @@ fuzz_target() {
   mkdir -p "$corpus" "$artifacts"
   if declare -F "seed_$target" >/dev/null; then "seed_$target" "$corpus"; fi
   if [[ -d $REGRESSIONS/$target ]]; then
-    find "$REGRESSIONS/$target" -maxdepth 1 -type f ! -name '*.note' -exec cp {} "$corpus/" \;
+    find "$REGRESSIONS/$target" -maxdepth 1 -type f ! -name '*.note' ! -name '*.md' -exec cp {} "$corpus/" \;
   fi
   while ((runs < MAX_RUNS)); do
     left=$((SECONDS_PER_TARGET - (SECONDS - start)))
@@ -101,14 +124,17 @@ fuzz_target() {
     runs=$((runs + 1))
     local log=$BUILD/fuzz-$target-$runs.log
     status=0
-    "$binary" -max_total_time="$left" -max_len=65536 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+    local options=()
+    if [[ -f $ROOT/fuzz/$target.dict ]]; then options+=(-dict="$ROOT/fuzz/$target.dict"); fi
+    "$binary" "${options[@]}" -max_total_time="$left" -max_len=65536 -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
       -artifact_prefix="$artifacts/" "$corpus" >"$log" 2>&1 || status=$?
     executions=$((executions + $(awk '/stat::number_of_executed_units/ { n = $2 } END { print n + 0 }' "$log")))
-    found=$(save_findings "$target" "$artifacts" "$log")
+    found=$(save_findings "$target" "$artifacts" "$log" "$corpus")
     findings=$((findings + found))
-    if ((status != 0 && found == 0)); then
+    if ((status != 0)) && ! grep -q "$target: " "$BUILD/findings.txt" 2>/dev/null; then
       echo "$target: libFuzzer exited with $status and left no artifact; see $log" >&2
       findings=$((findings + 1))
+      break
     fi
     ((status != 0)) || break  # ran out of time without a finding
   done
@@ -126,6 +152,7 @@ cmake --build "$BUILD" -j2 --target "${TARGETS[@]}" >/dev/null || {
 }
 
 total_findings=0
+rm -f "$BUILD/findings.txt"
 for target in "${TARGETS[@]}"; do
   read -r executions findings < <(fuzz_target "$target")
   printf '%-20s %12d executions in %ss, %d finding(s)\n' "$target" "$executions" "$SECONDS_PER_TARGET" \

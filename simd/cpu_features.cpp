@@ -41,11 +41,12 @@ CpuFeatures detect() {
   const bool osxsave = bit(l1.ecx, 27), avx = bit(l1.ecx, 28), fma = bit(l1.ecx, 12);
   if (!osxsave || !avx || max_leaf < 7) return f;
   const uint64_t xcr = xcr0();
-  const bool ymm_state = (xcr & 0x6) == 0x6;           // XMM and YMM
-  const bool zmm_state = (xcr & 0xe6) == 0xe6;         // + opmask, ZMM0-15 upper, ZMM16-31
+  const bool ymm_state = (xcr & 0x6) == 0x6;    // XMM and YMM
+  const bool zmm_state = (xcr & 0xe6) == 0xe6;  // + opmask, ZMM0-15 upper, ZMM16-31
   const Registers l7 = cpuid(7, 0);
   f.avx2_fma = ymm_state && fma && bit(l7.ebx, 5);
-  const bool avx512 = bit(l7.ebx, 16) && bit(l7.ebx, 17) && bit(l7.ebx, 28) && bit(l7.ebx, 30) && bit(l7.ebx, 31);
+  const bool avx512 =
+      bit(l7.ebx, 16) && bit(l7.ebx, 17) && bit(l7.ebx, 28) && bit(l7.ebx, 30) && bit(l7.ebx, 31);
   f.avx512 = f.avx2_fma && zmm_state && avx512;
   return f;
 }

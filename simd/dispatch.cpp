@@ -10,11 +10,16 @@ namespace vela::simd {
 
 const KernelTable& kernels_for(Isa isa) {
   switch (isa) {
-    case Isa::scalar: return Kernels<ScalarTag>::table();
-    case Isa::sse2: return Kernels<Sse2Tag>::table();
-    case Isa::sse41: return Kernels<Sse41Tag>::table();
-    case Isa::avx2: return Kernels<Avx2Tag>::table();
-    case Isa::avx512: return Kernels<Avx512Tag>::table();
+    case Isa::scalar:
+      return Kernels<ScalarTag>::table();
+    case Isa::sse2:
+      return Kernels<Sse2Tag>::table();
+    case Isa::sse41:
+      return Kernels<Sse41Tag>::table();
+    case Isa::avx2:
+      return Kernels<Avx2Tag>::table();
+    case Isa::avx512:
+      return Kernels<Avx512Tag>::table();
   }
   throw Error("kernels_for: unknown instruction set " + std::to_string(int(isa)));
 }

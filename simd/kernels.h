@@ -67,12 +67,12 @@ using SampleFn = void (*)(const SampleArgs&);
 // Writes the indices of the blocks of kBlock joints that hold a lane with
 // frame < frame0 or frame >= frame1 to `stale_blocks`; returns how many.
 // `padded_count` is a multiple of kBlock.
-using FindStaleFn = size_t (*)(const int32_t* frame0, const int32_t* frame1, size_t padded_count, int32_t frame,
-                               uint32_t* stale_blocks);
+using FindStaleFn = size_t (*)(const int32_t* frame0, const int32_t* frame1, size_t padded_count,
+                               int32_t frame, uint32_t* stale_blocks);
 
 struct KernelTable {
-  size_t width = 1;                   // joints per step
-  SampleFn soa[kNumVariants] = {};    // indexed by Variant
+  size_t width = 1;                 // joints per step
+  SampleFn soa[kNumVariants] = {};  // indexed by Variant
   SampleFn aos[kNumVariants] = {};
   FindStaleFn find_stale = nullptr;
 };

@@ -1,4 +1,5 @@
-// simd/kernels_avx2.cpp — the kernels for AVX2 + FMA (8 joints per step), compiled with -mavx2 -mfma (simd/simd.cmake).
+// simd/kernels_avx2.cpp — the kernels for AVX2 + FMA (8 joints per step), compiled with -mavx2 -mfma
+// (simd/simd.cmake).
 #define VELA_KERNEL_TU 1
 #define VELA_ISA_SUFFIX avx2
 #include "simd/xsimd_isolated.h"

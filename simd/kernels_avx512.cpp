@@ -1,4 +1,5 @@
-// simd/kernels_avx512.cpp — the kernels for AVX-512 (16 joints per step), compiled with -mavx512f -mavx512cd -mavx512bw -mavx512dq -mavx512vl (simd/simd.cmake).
+// simd/kernels_avx512.cpp — the kernels for AVX-512 (16 joints per step), compiled with -mavx512f -mavx512cd
+// -mavx512bw -mavx512dq -mavx512vl (simd/simd.cmake).
 #define VELA_KERNEL_TU 1
 #define VELA_ISA_SUFFIX avx512
 #include "simd/xsimd_isolated.h"

@@ -143,7 +143,8 @@ inline Quat4<O> keyframe_rotation(const RotationStreams& s, size_t i, const type
     const F a = O::load(s.a[c] + i);
     r[c] = O::fma(t, O::load(s.b[c] + i) - a, a);
   }
-  const F inv = O::splat(1.0f) / O::sqrt(O::fma(r[3], r[3], O::fma(r[2], r[2], O::fma(r[1], r[1], r[0] * r[0]))));
+  const F inv =
+      O::splat(1.0f) / O::sqrt(O::fma(r[3], r[3], O::fma(r[2], r[2], O::fma(r[1], r[1], r[0] * r[0]))));
   return {r[0] * inv, r[1] * inv, r[2] * inv, r[3] * inv};
 }
 
@@ -212,8 +213,8 @@ void Kernels<Tag>::sample(const SampleArgs& a) {
 }
 
 template <class Tag>
-size_t Kernels<Tag>::find_stale(const int32_t* frame0, const int32_t* frame1, size_t padded_count, int32_t frame,
-                                uint32_t* stale_blocks) {
+size_t Kernels<Tag>::find_stale(const int32_t* frame0, const int32_t* frame1, size_t padded_count,
+                                int32_t frame, uint32_t* stale_blocks) {
   using O = typename OpsFor<Tag>::type;
   size_t found = 0;
   for (size_t b = 0; b < padded_count / kBlock; ++b) {
@@ -228,12 +229,12 @@ size_t Kernels<Tag>::find_stale(const int32_t* frame0, const int32_t* frame1, si
 template <class Tag>
 const KernelTable& Kernels<Tag>::table() {
   using O = typename OpsFor<Tag>::type;
-#define VELA_KERNELS_ROW(aos)                                                                            \
-  {                                                                                                      \
-    &sample<Variant::straightforward, aos>, &sample<Variant::slerp180_sincos, aos>,                      \
-        &sample<Variant::slerp180_poly5, aos>, &sample<Variant::slerp180_poly7, aos>,                    \
-        &sample<Variant::onlerp, aos>, &sample<Variant::expmap_poly, aos>,                               \
-        &sample<Variant::expmap_sincos, aos>, &sample<Variant::nlerp, aos>                               \
+#define VELA_KERNELS_ROW(aos)                                                         \
+  {                                                                                   \
+    &sample<Variant::straightforward, aos>, &sample<Variant::slerp180_sincos, aos>,   \
+        &sample<Variant::slerp180_poly5, aos>, &sample<Variant::slerp180_poly7, aos>, \
+        &sample<Variant::onlerp, aos>, &sample<Variant::expmap_poly, aos>,            \
+        &sample<Variant::expmap_sincos, aos>, &sample<Variant::nlerp, aos>            \
   }
   static constexpr KernelTable kTable{O::width, VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true), &find_stale};
 #undef VELA_KERNELS_ROW

@@ -1,4 +1,5 @@
-// simd/kernels_sse41.cpp — the kernels for SSE4.1 (4 joints per step), compiled with -msse4.1 (simd/simd.cmake).
+// simd/kernels_sse41.cpp — the kernels for SSE4.1 (4 joints per step), compiled with -msse4.1
+// (simd/simd.cmake).
 #define VELA_KERNEL_TU 1
 #define VELA_ISA_SUFFIX sse41
 #include "simd/xsimd_isolated.h"

@@ -12,16 +12,15 @@ namespace vela::simd::poly {
 // rad on the rotation); a common scale centres the quaternion's length on 1 (±1.3e-4).
 constexpr float kSin5[3] = {9.9986375935e-01f, -1.6598608541e-01f, 7.6202112998e-03f};
 // Degree 7: angle error 2.8e-7 rad, length within ±4.8e-6.
-constexpr float kSin7[4] = {1.0000015150e+00f, -1.6665254484e-01f, 8.3106031927e-03f,
-                                   -1.8517343573e-04f};
+constexpr float kSin7[4] = {1.0000015150e+00f, -1.6665254484e-01f, 8.3106031927e-03f, -1.8517343573e-04f};
 
 // sin(a)/a ≈ Σ c_k a^(2k) and cos(a) ≈ Σ c_k a^(2k) on [0, π/2], absolute minimax
 // (4.3e-9 and 4.7e-8). The exp-map kernel evaluates them at a = |v|/4 and doubles
 // the angle twice, so it is valid for |v| ≤ 2π.
-constexpr float kSinc8[5] = {9.9999999573e-01f, -1.6666657992e-01f, 8.3330510635e-03f,
-                                    -1.9809075292e-04f, 2.6052249175e-06f};
-constexpr float kCos8[5] = {9.9999995347e-01f, -4.9999905347e-01f, 4.1663584693e-02f,
-                                   -1.3853704309e-03f, 2.3153931665e-05f};
+constexpr float kSinc8[5] = {9.9999999573e-01f, -1.6666657992e-01f, 8.3330510635e-03f, -1.9809075292e-04f,
+                             2.6052249175e-06f};
+constexpr float kCos8[5] = {9.9999995347e-01f, -4.9999905347e-01f, 4.1663584693e-02f, -1.3853704309e-03f,
+                            2.3153931665e-05f};
 
 // Optimized nlerp between q and e (90° apart in 4D): the blend weight
 // t' = t + t(t − ½)(t − 1)·k(s), s = (t − ½)², k(s) = Σ c_k s^k. Kapoulkine's

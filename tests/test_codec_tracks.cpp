@@ -118,7 +118,9 @@ TEST(CodecTracks, EveryCodecReachesTheSourceAtItsKeys) {
           EXPECT_LE(length(s.v0 + s.delta * span), 2 * kPi);
           start = evaluate_expmap(s, 0), end = evaluate_expmap(s, span);
           break;
-        case Codec::keyframe: start = evaluate_keyframe(s, 0), end = evaluate_keyframe(s, span); break;
+        case Codec::keyframe:
+          start = evaluate_keyframe(s, 0), end = evaluate_keyframe(s, span);
+          break;
       }
       EXPECT_LT(angle_between(start, q[frames[k]]), 1e-5) << codec_name(codec) << " key " << k;
       EXPECT_LT(angle_between(end, q[frames[k + 1]]), 1e-5) << codec_name(codec) << " key " << k;
@@ -132,8 +134,8 @@ TEST(CodecTracks, ExpmapStaysWithinTwoPiOnASpinningTrack) {
   std::vector<Quatd> q(samples);
   for (uint32_t s = 0; s < samples; ++s) q[s] = from_axis_angle(Vec3d{0, 0.6, 0.8}, 6 * kPi * s / 90.0);
   const std::vector<uint32_t> frames = every_nth(samples, 3);
-  const codec::EncodedTrack track =
-      codec::encode_rotation_track(Codec::expmap, input_for(q, frames, codec::max_rotation_bits(Codec::expmap)));
+  const codec::EncodedTrack track = codec::encode_rotation_track(
+      Codec::expmap, input_for(q, frames, codec::max_rotation_bits(Codec::expmap)));
   const codec::TrackView view = track.view(samples, Codec::expmap);
   for (uint32_t f = 0; f < samples; ++f) {
     const RotationSegment s = codec::decode_rotation(view, f, Quatd::identity(), nullptr);

@@ -32,7 +32,8 @@ std::vector<std::string> clip_paths() {
   std::vector<std::string> paths;
   for (const std::string& p : testing::data_files("acl", ".acl.sjson")) {
     const std::string name = base_name(p);
-    if (name.rfind("track_list", 0) == 0 || name.rfind("no_output", 0) == 0 || name.rfind("format_reference", 0) == 0)
+    if (name.rfind("track_list", 0) == 0 || name.rfind("no_output", 0) == 0 ||
+        name.rfind("format_reference", 0) == 0)
       continue;
     paths.push_back(p);
   }

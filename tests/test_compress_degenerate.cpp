@@ -33,7 +33,9 @@ struct Motion {
   std::function<Vec3d(uint32_t joint, uint32_t sample)> translation = [](uint32_t j, uint32_t) {
     return j == 0 ? Vec3d{0, 0, 0} : Vec3d{0, 10, 0};
   };
-  std::function<Vec3d(uint32_t joint, uint32_t sample)> scale = [](uint32_t, uint32_t) { return Vec3d{1, 1, 1}; };
+  std::function<Vec3d(uint32_t joint, uint32_t sample)> scale = [](uint32_t, uint32_t) {
+    return Vec3d{1, 1, 1};
+  };
 };
 
 // A chain of `joints` joints, 10 units apart.
@@ -49,7 +51,8 @@ RawClip make_clip(const std::string& name, uint32_t joints, uint32_t samples, do
     c.skeleton.vertex_distance.push_back(3.0);
     std::vector<Quatd> r(samples);
     std::vector<Vec3d> t(samples), s(samples);
-    for (uint32_t i = 0; i < samples; ++i) r[i] = m.rotation(j, i), t[i] = m.translation(j, i), s[i] = m.scale(j, i);
+    for (uint32_t i = 0; i < samples; ++i)
+      r[i] = m.rotation(j, i), t[i] = m.translation(j, i), s[i] = m.scale(j, i);
     c.rotations.push_back(std::move(r));
     c.translations.push_back(std::move(t));
     c.scales.push_back(std::move(s));
@@ -171,7 +174,9 @@ TEST(CompressDegenerate, AnHourAt120HzForThreeJoints) {
 
 TEST(CompressDegenerate, UnreachableBoundFailsWithAMessage) {
   Motion m;
-  m.translation = [](uint32_t j, uint32_t s) { return j == 0 && s == 0 ? Vec3d{1e25, 0, 0} : Vec3d{0, 10, 0}; };
+  m.translation = [](uint32_t j, uint32_t s) {
+    return j == 0 && s == 0 ? Vec3d{1e25, 0, 0} : Vec3d{0, 10, 0};
+  };
   const RawClip clip = make_clip("huge", 2, 10, 30, m);
   try {
     compress(clip, CompressSettings{});
@@ -199,7 +204,8 @@ TEST(CompressDegenerate, BadSettingsAreRejected) {
 TEST(CompressDegenerate, ChainedSeekEqualsSequentialDecode) {
   Motion m;
   m.rotation = [](uint32_t j, uint32_t s) {
-    return quat_exp(Vec3d{0.9 * std::sin(0.21 * s + j), 0.4 * std::cos(0.13 * s), 0.3 * std::sin(0.05 * s * s)});
+    return quat_exp(
+        Vec3d{0.9 * std::sin(0.21 * s + j), 0.4 * std::cos(0.13 * s), 0.3 * std::sin(0.05 * s * s)});
   };
   CompressSettings settings;
   settings.codec = Codec::velocity_chained;

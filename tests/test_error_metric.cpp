@@ -6,9 +6,11 @@
 #include <random>
 #include <vector>
 
+#include "data_dir.h"
 #include "vela/error.h"
 #include "vela/error_metric.h"
 #include "vela/raw_sampling.h"
+#include "vela/readers.h"
 
 namespace vela {
 namespace {

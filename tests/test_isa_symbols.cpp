@@ -25,13 +25,16 @@
 
 namespace {
 
-const std::vector<std::string> kIsaObjects = {"kernels_scalar.cpp.o", "kernels_sse2.cpp.o", "kernels_sse41.cpp.o",
-                                              "kernels_avx2.cpp.o", "kernels_avx512.cpp.o"};
-const std::set<std::string> kAboveBaseline = {"kernels_sse41.cpp.o", "kernels_avx2.cpp.o", "kernels_avx512.cpp.o"};
+const std::vector<std::string> kIsaObjects = {"kernels_scalar.cpp.o", "kernels_sse2.cpp.o",
+                                              "kernels_sse41.cpp.o", "kernels_avx2.cpp.o",
+                                              "kernels_avx512.cpp.o"};
+const std::set<std::string> kAboveBaseline = {"kernels_sse41.cpp.o", "kernels_avx2.cpp.o",
+                                              "kernels_avx512.cpp.o"};
 const std::set<std::string> kAllowed = {"DW.ref.__gxx_personality_v0"};
 // Data the compiler emits identically in every object, never code: typeinfo objects
 // and names, and the sanitizers' registration records (in the ASan/UBSan CI build).
-const std::vector<std::string> kAllowedPrefixes = {"_ZTI", "_ZTS", "__asan", "___asan", "__odr_asan", "__ubsan"};
+const std::vector<std::string> kAllowedPrefixes = {"_ZTI",    "_ZTS",       "__asan",
+                                                   "___asan", "__odr_asan", "__ubsan"};
 
 bool allowed(const std::string& name) {
   if (kAllowed.count(name)) return true;

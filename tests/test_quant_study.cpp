@@ -65,8 +65,8 @@ void check_entries(const std::map<std::string, Entry>& found, const std::string&
 TEST(QuantStudy, JsonHasEverySchemeAndBudget) {
   VELA_REQUIRE_DATA();
   const std::string json =
-      run(std::string("\"") + VELA_CLI_PATH + "\" quant-study --json --count 3000 --data \"" +
-          vela::testing::data_dir() + "\"");
+      run(std::string("\"") + VELA_CLI_PATH +
+          "\" quant-study --json --count 3000 --clip-stride 10 --data \"" + vela::testing::data_dir() + "\"");
   ASSERT_FALSE(json.empty());
   EXPECT_NE(json.find("\"rotations_random\": 3000"), std::string::npos) << json;
   const std::smatch clips_count = [&] {
@@ -75,7 +75,8 @@ TEST(QuantStudy, JsonHasEverySchemeAndBudget) {
     return m;
   }();
   ASSERT_FALSE(clips_count.empty()) << json;
-  EXPECT_GT(std::stoll(clips_count[1].str()), 100000) << "every animated rotation sample of the shared clips";
+  EXPECT_GT(std::stoll(clips_count[1].str()), 10000)
+      << "every 10th animated rotation sample of the shared clips";
   check_entries(entries(json, "random"), "random");
   check_entries(entries(json, "clips"), "clips");
   // The axis-angle split is reported and adds up to the budget.

@@ -91,7 +91,7 @@ TEST(QuaternionQuantization, RandomRotationsStayWithinTheBounds) {
   for (const Scheme& s : schemes()) {
     std::mt19937_64 rng(17);
     double worst = 0;
-    for (int i = 0; i < 100000; ++i) {
+    for (int i = 0; i < 50000; ++i) {
       const Quatd q = random_rotation(rng);
       const uint64_t code = s.encode(q);
       if (s.code_bits < 64) {

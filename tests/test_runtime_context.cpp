@@ -18,9 +18,9 @@ namespace {
 
 constexpr Codec kCodecs[] = {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe};
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
-constexpr Variant kVariants[] = {Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5,
-                                 Variant::slerp180_poly7,  Variant::onlerp,          Variant::expmap_poly,
-                                 Variant::expmap_sincos,   Variant::nlerp};
+constexpr Variant kVariants[] = {
+    Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5, Variant::slerp180_poly7,
+    Variant::onlerp,          Variant::expmap_poly,     Variant::expmap_sincos,  Variant::nlerp};
 constexpr float kCanary = -12345.5f;
 
 double bound(Variant v) {
@@ -64,16 +64,18 @@ TEST(RuntimeContext, EveryCodecVariantAndIsaMatchesTheReference) {
           sample(context, t, pose);
           sample_reference(clip, t, exact);
           for (size_t j = 0; j < pose.size(); ++j) {
-            max_angle = std::max(max_angle, angle_between(normalize(Quatd(pose[j].rotation)), exact[j].rotation));
+            max_angle =
+                std::max(max_angle, angle_between(normalize(Quatd(pose[j].rotation)), exact[j].rotation));
             max_vector = std::max({max_vector, relative_error(pose[j].translation, exact[j].translation),
                                    relative_error(pose[j].scale, exact[j].scale)});
           }
         }
         std::printf("[ bounds ] %-16s %-7s %-16s max_angle %.3g rad, max_vector_relative %.3g\n",
                     codec_name(codec), isa_name(isa), variant_name(variant), max_angle, max_vector);
-        EXPECT_LE(max_angle, bound(variant)) << codec_name(codec) << " " << isa_name(isa) << " "
-                                             << variant_name(variant);
-        EXPECT_LE(max_vector, 1e-5) << codec_name(codec) << " " << isa_name(isa) << " " << variant_name(variant);
+        EXPECT_LE(max_angle, bound(variant))
+            << codec_name(codec) << " " << isa_name(isa) << " " << variant_name(variant);
+        EXPECT_LE(max_vector, 1e-5) << codec_name(codec) << " " << isa_name(isa) << " "
+                                    << variant_name(variant);
       }
     }
   }
@@ -86,12 +88,12 @@ TEST(RuntimeContext, CachedSegmentsNeverChangeTheResult) {
     const CompressedClip& clip = testing::compressed_synthetic(codec);
     const double d = clip.duration();
     std::vector<double> times;
-    for (int i = 0; i <= 90; ++i) times.push_back(d * i / 90.0);                 // forward
-    for (int i = 90; i >= 0; --i) times.push_back(d * i / 90.0);                 // backward
-    for (int i = 0; i < 120; ++i) times.push_back(std::fmod(i / 45.0, d));       // looping
+    for (int i = 0; i <= 90; ++i) times.push_back(d * i / 90.0);            // forward
+    for (int i = 90; i >= 0; --i) times.push_back(d * i / 90.0);            // backward
+    for (int i = 0; i < 120; ++i) times.push_back(std::fmod(i / 45.0, d));  // looping
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> any(0.0, d);
-    for (int i = 0; i < 60; ++i) times.push_back(any(rng));                       // seeks
+    for (int i = 0; i < 60; ++i) times.push_back(any(rng));  // seeks
     for (const Isa isa : {Isa::scalar, best_isa()}) {
       Context playing(clip, default_variant(codec), isa);
       std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
@@ -117,12 +119,14 @@ TEST(RuntimeContext, JointCountsThatAreNotMultiplesOfTheWidth) {
     for (const Isa isa : kIsas) {
       if (!isa_supported(isa)) continue;
       Context context(clip, Variant::slerp180_poly7, isa);
-      std::vector<Transformf> aos(n + 2, Transformf({kCanary, kCanary, kCanary, kCanary},
-                                                    {kCanary, kCanary, kCanary}, {kCanary, kCanary, kCanary}));
+      std::vector<Transformf> aos(
+          n + 2, Transformf({kCanary, kCanary, kCanary, kCanary}, {kCanary, kCanary, kCanary},
+                            {kCanary, kCanary, kCanary}));
       std::vector<std::vector<float>> streams(10, std::vector<float>(n + 3, kCanary));
       PoseSoA soa;
       for (int c = 0; c < 4; ++c) soa.rotation[c] = streams[c].data();
-      for (int c = 0; c < 3; ++c) soa.translation[c] = streams[4 + c].data(), soa.scale[c] = streams[7 + c].data();
+      for (int c = 0; c < 3; ++c)
+        soa.translation[c] = streams[4 + c].data(), soa.scale[c] = streams[7 + c].data();
       soa.capacity = n;
       for (const double t : {0.0, 0.13, 0.2, clip.duration()}) {
         sample(context, t, std::span<Transformf>(aos.data(), n));

@@ -17,9 +17,9 @@ namespace vela {
 namespace {
 
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
-constexpr Variant kVariants[] = {Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5,
-                                 Variant::slerp180_poly7,  Variant::onlerp,          Variant::expmap_poly,
-                                 Variant::expmap_sincos,   Variant::nlerp};
+constexpr Variant kVariants[] = {
+    Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5, Variant::slerp180_poly7,
+    Variant::onlerp,          Variant::expmap_poly,     Variant::expmap_sincos,  Variant::nlerp};
 
 double bound(Variant v) {
   if (v == Variant::slerp180_poly5) return 3e-4;
@@ -86,7 +86,8 @@ TEST(RuntimeSharedClips, EveryIsaAndVariantMatchesTheReference) {
               }
             }
           }
-          EXPECT_LE(max_angle, bound(variant)) << path << " " << isa_name(isa) << " " << variant_name(variant);
+          EXPECT_LE(max_angle, bound(variant))
+              << path << " " << isa_name(isa) << " " << variant_name(variant);
           EXPECT_LE(max_vector, 1e-5) << path << " " << isa_name(isa) << " " << variant_name(variant);
         }
       }

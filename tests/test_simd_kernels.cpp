@@ -126,7 +126,8 @@ struct Fixture {
         v.velocity = Vec3d(4 * unit(rng) - 2, 4 * unit(rng) - 2, 4 * unit(rng) - 2);
         Stream<float>* value = k == 0 ? tv : sv;
         Stream<float>* velocity = k == 0 ? tl : sl;
-        for (int c = 0; c < 3; ++c) value[c].data[i] = float(v.value[c]), velocity[c].data[i] = float(v.velocity[c]);
+        for (int c = 0; c < 3; ++c)
+          value[c].data[i] = float(v.value[c]), velocity[c].data[i] = float(v.velocity[c]);
         (k == 0 ? tf0 : sf0).data[i] = int32_t(v.frame0);
         (k == 0 ? expected_t : expected_s).push_back(evaluate_vector(v, u));
       }
@@ -186,11 +187,13 @@ TEST_P(KernelTest, EveryVariantMatchesTheExactModelWithinItsBound) {
       Fixture f(variant, count, uint32_t(count * 31 + v));
       // AoS, with canaries after the last joint.
       std::vector<Transformf> aos(count + 3);
-      for (Transformf& t : aos) t = Transformf({kCanary, kCanary, kCanary, kCanary}, {kCanary, kCanary, kCanary},
-                                               {kCanary, kCanary, kCanary});
+      for (Transformf& t : aos)
+        t = Transformf({kCanary, kCanary, kCanary, kCanary}, {kCanary, kCanary, kCanary},
+                       {kCanary, kCanary, kCanary});
       f.args.aos = reinterpret_cast<float*>(aos.data());
       table.aos[v](f.args);
-      for (size_t i = count; i < aos.size(); ++i) ASSERT_EQ(aos[i].rotation.x, kCanary) << "write past the end";
+      for (size_t i = count; i < aos.size(); ++i)
+        ASSERT_EQ(aos[i].rotation.x, kCanary) << "write past the end";
       const Worst w = check(f, aos);
       worst.angle = std::max(worst.angle, w.angle);
       worst.vector = std::max(worst.vector, w.vector);

@@ -5,6 +5,7 @@
 #   tools/callgrind_pose.sh FILE.vela ISA VARIANT [MODE] [POSES]
 #   VELA=build/prof/vela tools/callgrind_pose.sh clip.vela avx2 slerp180-poly7 sequential 2000
 #
+# Extra arguments for `vela bench` in $VELA_BENCH_ARGS (e.g. "--layout soa").
 # ISA: scalar, sse2, sse41 or avx2 (valgrind cannot run AVX-512). Prints the
 # instructions (Ir) per pose and per joint, then the functions they are spent in.
 # A VELA_PROFILE=ON build (-g -fno-omit-frame-pointer) names them best.
@@ -26,7 +27,7 @@ work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 VELA_ISA=$isa valgrind --tool=callgrind --callgrind-out-file="$work/cg.out" \
   --toggle-collect='vela::sample(*' \
-  "$vela" bench "$file" --isa "$isa" --variant "$variant" --mode "$mode" --poses "$poses" --json \
+  "$vela" bench "$file" ${VELA_BENCH_ARGS:-} --isa "$isa" --variant "$variant" --mode "$mode" --poses "$poses" --json \
   >"$work/bench.json" 2>"$work/valgrind.log" || { cat "$work/valgrind.log" >&2; exit 1; }
 
 python3 - "$work/bench.json" "$work/cg.out" "$isa" "$variant" "$mode" <<'PY'
@@ -42,10 +43,30 @@ for line in open(sys.argv[2]):
 joints = r["joints"]
 print(f"{bench['clip']} ({joints} joints, {bench['codec']}), {sys.argv[3]} {sys.argv[4]} {sys.argv[5]}: "
       f"{total / calls:.0f} instructions per pose, {total / calls / joints:.1f} per joint ({calls} poses)")
-annotate = subprocess.run(["callgrind_annotate", "--threshold=98", sys.argv[2]], capture_output=True, text=True).stdout
-rows = [l for l in annotate.splitlines() if re.match(r"\s*[\d,]+ \(", l)]
-for l in rows[1:12]:
-    count = int(l.split()[0].replace(",", ""))
-    name = l.split(")", 1)[1].strip()
+annotate = subprocess.run(["callgrind_annotate", "--threshold=100", sys.argv[2]], capture_output=True,
+                          text=True).stdout
+rows = []
+for l in annotate.splitlines():
+    m = re.match(r"\s*([\d,]+) \([^)]*\)\s+(.*)", l)
+    if m and "PROGRAM TOTALS" not in l:
+        rows.append((int(m.group(1).replace(",", "")), m.group(2)))
+# Where the instructions go: the per-ISA kernels (arithmetic, loads, stores of every
+# joint), the stale-lane search, the refresh loop, and the scalar segment decoding
+# done when a track crosses a key (everything else).
+groups = {"kernel sample (all joints)": 0, "kernel find_stale": 0, "Context::State::prepare": 0,
+          "key crossings: segment decode + other": 0}
+for count, name in rows:
+    if "simd::Kernels<" in name and "::find_stale" in name:
+        groups["kernel find_stale"] += count
+    elif "simd::Kernels<" in name:
+        groups["kernel sample (all joints)"] += count
+    elif "Context::State::prepare" in name:
+        groups["Context::State::prepare"] += count
+    else:
+        groups["key crossings: segment decode + other"] += count
+for key, count in groups.items():
+    print(f"  {count / calls:8.0f} per pose  {count / calls / joints:6.1f} per joint  {key}")
+print("  top functions:")
+for count, name in sorted(rows, reverse=True)[:10]:
     print(f"  {count / calls:8.0f} per pose  {name[:110]}")
 PY

@@ -16,17 +16,19 @@ struct CompressSettings {
   // variants do not renormalize, and their length error (±4.8e-6 for poly7) alone
   // costs up to ~0.004 cm on the ACL clips, which keys cannot remove.
   Variant variant = Variant::slerp180_sincos;
-  double error = 0.01;   // max object-space virtual-vertex error, clip units
-  double shell = 3.0;    // virtual-vertex distance; 0 uses each joint's vertex_distance
+  double error = 0.01;  // max object-space virtual-vertex error, clip units
+  double shell = 3.0;   // virtual-vertex distance; 0 uses each joint's vertex_distance
   // velocity_chained: store a full pose at least every `anchor_keys` keys and
-  // every `anchor_seconds` seconds (bounds seek cost).
-  uint32_t anchor_keys = 16;
-  double anchor_seconds = 1.0;
+  // every `anchor_seconds` seconds. This bounds the cost of a seek (a replay of at
+  // most anchor_keys − 1 segments; sequential playback never replays) against size:
+  // on 104_30, 16 keys / 1 s gives 18.8:1, 32 / 2 s 19.5:1, 64 / 4 s 19.9:1.
+  uint32_t anchor_keys = 64;
+  double anchor_seconds = 4.0;
 };
 
 struct CompressResult {
   CompressedClip clip;
-  ErrorReport error;      // measured through the run-time decoder, against the source
+  ErrorReport error;              // measured through the run-time decoder, against the source
   uint64_t raw_bytes = 0;         // joints × samples × 40 (ACL's convention)
   uint64_t compressed_bytes = 0;  // everything sampling needs but names and parents
   double seconds = 0;             // wall time of compression

@@ -59,8 +59,8 @@ struct CompressedClip {
 
   Codec codec = Codec::velocity;
   Variant variant = Variant::slerp180_sincos;  // the decoder the error was measured through
-  double error_tolerance = 0.01;              // the guarantee, clip units
-  double shell_distance = 3.0;                // 0: per-joint vertex distances
+  double error_tolerance = 0.01;               // the guarantee, clip units
+  double shell_distance = 3.0;                 // 0: per-joint vertex distances
 
   std::vector<TrackHeader> rotations;     // one per joint
   std::vector<TrackHeader> translations;  // one per joint
@@ -68,9 +68,9 @@ struct CompressedClip {
   // Frame index of every key of every animated track (constant and bind tracks
   // have none: their num_keys = 1 / 0 refers to the stored value, not to frames).
   std::vector<uint32_t> key_frames;
-  std::vector<uint32_t> anchor_keys;      // velocity_chained: key indices with a stored pose
-  std::vector<float> params;              // per-track floats
-  std::vector<uint8_t> payload;           // bit-packed keys (LSB first)
+  std::vector<uint32_t> anchor_keys;  // velocity_chained: key indices with a stored pose
+  std::vector<float> params;          // per-track floats
+  std::vector<uint8_t> payload;       // bit-packed keys (LSB first)
 
   size_t num_joints() const { return skeleton.num_joints(); }
   double duration() const { return num_samples > 1 ? double(num_samples - 1) / sample_rate : 0.0; }

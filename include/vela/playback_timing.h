@@ -25,6 +25,11 @@ enum class PoseLayout : uint8_t {
   soa = 1,         // PoseSoA streams, padded to a multiple of 16 joints
 };
 
+enum class TimingClock : uint8_t {
+  thread_cpu = 0,  // CPU time of the sampling thread: unaffected by being descheduled on a busy machine
+  wall = 1,        // steady_clock: what a frame budget sees, including interruptions
+};
+
 struct PlaybackTimingSettings {
   PlaybackMode mode = PlaybackMode::sequential;
   Variant variant = Variant::slerp180_poly7;  // must be playable by the clip's codec
@@ -38,6 +43,7 @@ struct PlaybackTimingSettings {
   double min_batch_seconds = 0.002;
   double warmup_seconds = 0.01;  // untimed sampling first: caches, branch predictors, clocks
   uint32_t seed = 1;             // random mode: times are reproducible
+  TimingClock clock = TimingClock::thread_cpu;
 };
 
 struct PlaybackTiming {
@@ -53,8 +59,10 @@ struct PlaybackTiming {
   double ns_per_joint = 0;     // ns_per_pose / joints
   double ns_per_pose_min = 0;  // fastest repetition
   double ns_per_pose_max = 0;  // slowest repetition
-  // (max - min) / median over the repetitions: 0.05 means the batches agree within 5%.
+  // Interquartile range / median over the repetitions: 0.05 means the middle half
+  // of the batches agree within 5% (min and max above show the outliers).
   double spread = 0;
+  TimingClock clock = TimingClock::thread_cpu;
   // What a timed call includes beyond sampling (cold mode: the contexts are built
   // outside the timed region, in pools, so only the first-sample refresh is timed).
   std::string note;

@@ -4,7 +4,8 @@
 // codec's decoder (src/codec/*) produces them once per key crossing, the kernels
 // (simd/*) evaluate them every frame. Times inside a segment are measured in
 // frames (source samples) from `frame0`: u = t·sample_rate − frame0, in
-// [0, frame1 − frame0].
+// [0, frame1 − frame0]. The last segment of an animated track also holds the
+// track's last frame (u = frame1 − frame0); frames beyond it clamp to it.
 #pragma once
 
 #include <cstdint>
@@ -35,9 +36,9 @@ struct VectorSegment {  // translations and scales
 
 // The exact motion models in double precision: the reference every runtime path
 // is measured against.
-Quatd evaluate_velocity(const RotationSegment& s, double u);   // q ⊗ quat(axis, speed·u)
-Quatd evaluate_expmap(const RotationSegment& s, double u);     // exp(v0 + u·delta)
-Quatd evaluate_keyframe(const RotationSegment& s, double u);   // nlerp(q, q1, u/(frame1−frame0))
-Vec3d evaluate_vector(const VectorSegment& s, double u);       // value + u·velocity
+Quatd evaluate_velocity(const RotationSegment& s, double u);  // q ⊗ quat(axis, speed·u)
+Quatd evaluate_expmap(const RotationSegment& s, double u);    // exp(v0 + u·delta)
+Quatd evaluate_keyframe(const RotationSegment& s, double u);  // nlerp(q, q1, u/(frame1−frame0))
+Vec3d evaluate_vector(const VectorSegment& s, double u);      // value + u·velocity
 
 }  // namespace vela

@@ -1,12 +1,16 @@
 // `vela bench FILE.vela [--isa all|X] [--variant all|V] [--mode all|M] [--repetitions N] [--poses N]
-// [--json]`: a quick, honest playback measurement on the user's own clip (see vela/playback_timing.h):
-// warm-up, repeated batches, the median and the spread of ns per pose and per joint.
+// [--layout transforms|soa] [--wall] [--json]`: a quick, honest playback measurement on the user's own clip
+// (see vela/playback_timing.h): warm-up, repeated batches, the median and the spread of ns per pose and per
+// joint.
 //
 // Defaults: the instruction set vela would dispatch to ($VELA_ISA or the widest) and
 // the decoder the clip was compressed for; `all` measures every supported one.
-// `--poses N` times exactly one batch of N poses after a one-pose warm-up, for
-// instruction counting under valgrind --tool=callgrind (timings there mean nothing).
+// Times are thread CPU time (a busy machine's preemptions do not count), or wall
+// time with --wall. `--poses N` times exactly one batch of N poses after a one-pose
+// (cold: one pool) warm-up, for instruction counting under valgrind --tool=callgrind
+// (see tools/callgrind_pose.sh; timings there mean nothing).
 #include <cstdio>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -59,6 +63,23 @@ std::vector<PlaybackMode> chosen_modes(const std::string& text) {
   return {parse_playback_mode(text)};
 }
 
+// A whole number in [1, max] given as `name N`, or nothing if the option is absent.
+std::optional<uint32_t> whole_number(Args& args, const std::string& name, uint32_t max) {
+  const std::optional<std::string> text = args.take_value(name);
+  if (!text) return std::nullopt;
+  size_t used = 0;
+  unsigned long long value = 0;
+  try {
+    value = std::stoull(*text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text->size() || (*text)[0] == '-' || value < 1 || value > max)
+    throw Error("option " + name + ": '" + *text + "' is not a whole number in [1, " + std::to_string(max) +
+                "]");
+  return uint32_t(value);
+}
+
 std::string result_json(const PlaybackTiming& t) {
   JsonObject o;
   o.add("isa", isa_name(t.isa))
@@ -72,17 +93,21 @@ std::string result_json(const PlaybackTiming& t) {
       .add("spread", t.spread)
       .add("repetitions", double(t.repetitions))
       .add("poses_per_repetition", double(t.poses_per_repetition))
-      .add("warmup_poses", double(t.warmup_poses));
+      .add("warmup_poses", double(t.warmup_poses))
+      .add("clock", t.clock == TimingClock::wall ? "wall" : "thread_cpu")
+      .add("layout", t.layout == PoseLayout::soa ? "soa" : "transforms");
   if (!t.note.empty()) o.add("note", t.note);
   return o.str();
 }
 
 void print_table(const std::string& path, const CompressedClip& clip,
                  const std::vector<PlaybackTiming>& results, const std::vector<std::string>& skipped) {
-  std::printf("%s: clip '%s', %zu joints, codec %s, %.6g s at %g Hz; median of %u batches\n", path.c_str(),
-              clip.name.c_str(), clip.num_joints(), codec_name(clip.codec), clip.duration(), clip.sample_rate,
-              results.empty() ? 0u : results.front().repetitions);
-  std::printf("%-7s %-16s %-11s %12s %12s %8s\n", "isa", "variant", "mode", "ns/pose", "ns/joint", "spread");
+  const bool wall = !results.empty() && results.front().clock == TimingClock::wall;
+  std::printf("%s: clip '%s', %zu joints, codec %s, %.6g s at %g Hz; median of %u batches, %s time\n",
+              path.c_str(), clip.name.c_str(), clip.num_joints(), codec_name(clip.codec), clip.duration(),
+              clip.sample_rate, results.empty() ? 0u : results.front().repetitions,
+              wall ? "wall" : "thread CPU");
+  std::printf("%-7s %-16s %-11s %12s %12s %8s\n", "isa", "variant", "mode", "ns/pose", "ns/joint", "IQR");
   for (const PlaybackTiming& t : results)
     std::printf("%-7s %-16s %-11s %12.1f %12.3f %7.1f%%\n", isa_name(t.isa), variant_name(t.variant),
                 playback_mode_name(t.mode), t.ns_per_pose, t.ns_per_joint, 100 * t.spread);
@@ -99,14 +124,14 @@ int run_bench(Args& args) {
   const std::string isa_text = args.take_value("--isa").value_or("");
   const std::string variant_text = args.take_value("--variant").value_or("");
   const std::string mode_text = args.take_value("--mode").value_or("");
-  const double poses = args.take_double("--poses", 0);
-  const double repetitions = args.take_double("--repetitions", 11);
+  const bool wall = args.take_flag("--wall");
+  const std::string layout = args.take_value("--layout").value_or("transforms");
+  if (layout != "transforms" && layout != "soa")
+    throw Error("option --layout: '" + layout + "' is not transforms or soa");
+  const std::optional<uint32_t> poses = whole_number(args, "--poses", 1000000000);
+  const uint32_t repetitions = whole_number(args, "--repetitions", 100000).value_or(11);
   const std::string path = args.take_positional("FILE.vela");
   args.finish();
-  if (poses != 0 && (poses < 1 || poses > 1e9 || poses != double(uint64_t(poses))))
-    throw Error("option --poses must be a whole number in [1, 1e9]");
-  if (repetitions < 1 || repetitions > 100000 || repetitions != double(uint64_t(repetitions)))
-    throw Error("option --repetitions must be a whole number in [1, 100000]");
 
   const CompressedClip clip = load_vela(path);
   std::vector<std::string> skipped;
@@ -115,10 +140,12 @@ int run_bench(Args& args) {
   const std::vector<PlaybackMode> modes = chosen_modes(mode_text);
 
   PlaybackTimingSettings settings;
-  settings.repetitions = uint32_t(repetitions);
-  if (poses != 0) {  // exactly one batch of `poses`, for instruction counting
+  settings.repetitions = repetitions;
+  settings.clock = wall ? TimingClock::wall : TimingClock::thread_cpu;
+  settings.layout = layout == "soa" ? PoseLayout::soa : PoseLayout::transforms;
+  if (poses) {  // exactly one batch of `poses`, for instruction counting
     settings.repetitions = 1;
-    settings.min_batch_poses = uint32_t(poses);
+    settings.min_batch_poses = *poses;
     settings.min_batch_seconds = 0;
     settings.warmup_seconds = 0;
   }
@@ -155,7 +182,8 @@ int run_bench(Args& args) {
 
 const Register kBench("bench",
                       "bench FILE.vela [--isa all|ISA] [--variant all|V] [--mode all|sequential|random|cold] "
-                      "[--repetitions N] [--poses N] [--json]   playback speed: median and spread",
+                      "[--layout transforms|soa] [--repetitions N] [--poses N] [--wall] [--json]   playback "
+                      "speed: median and spread",
                       run_bench);
 
 }  // namespace

@@ -36,20 +36,22 @@ int run_compress(Args& args) {
   const std::string input = args.take_positional("input clip");
   args.finish();
   if (!output) throw Error("missing -o OUT.vela");
-  if (same_file(input, *output)) throw Error("output '" + *output + "' is the input file: refusing to overwrite it");
+  if (same_file(input, *output))
+    throw Error("output '" + *output + "' is the input file: refusing to overwrite it");
 
   const RawClip source = read_clip(input);
   const CompressResult result = compress(source, settings);
   save_vela(*output, result.clip);
   const uint64_t file_bytes = std::filesystem::file_size(*output);
   const double ratio = double(result.raw_bytes) / double(result.compressed_bytes);
-  const std::string worst_joint = result.error.worst_joint >= 0
-                                      ? source.skeleton.names[size_t(result.error.worst_joint)]
-                                      : std::string();
+  const std::string worst_joint =
+      result.error.worst_joint >= 0 ? source.skeleton.names[size_t(result.error.worst_joint)] : std::string();
   if (json) {
     JsonObject o;
     o.add("input", input).add("output", *output).add("codec", codec_name(settings.codec));
-    o.add("variant", variant_name(settings.variant)).add("error", settings.error).add("shell", settings.shell);
+    o.add("variant", variant_name(settings.variant))
+        .add("error", settings.error)
+        .add("shell", settings.shell);
     o.add("raw_bytes", double(result.raw_bytes)).add("compressed_bytes", double(result.compressed_bytes));
     o.add("file_bytes", double(file_bytes)).add("ratio", ratio);
     o.add("max_error", result.error.max_error).add("mean_error", result.error.mean_error);
@@ -61,8 +63,8 @@ int run_compress(Args& args) {
                 output->c_str(), codec_name(settings.codec), variant_name(settings.variant),
                 (unsigned long long)result.raw_bytes, (unsigned long long)result.compressed_bytes, ratio,
                 (unsigned long long)file_bytes);
-    std::printf("max error %.6g (joint '%s' at %.4g s), mean %.3g, %llu keys, %.3f s\n", result.error.max_error,
-                worst_joint.c_str(), result.error.worst_time, result.error.mean_error,
+    std::printf("max error %.6g (joint '%s' at %.4g s), mean %.3g, %llu keys, %.3f s\n",
+                result.error.max_error, worst_joint.c_str(), result.error.worst_time, result.error.mean_error,
                 (unsigned long long)result.clip.total_keys(), result.seconds);
   }
   return 0;

@@ -1,5 +1,5 @@
-// `vela quant-study [--json] [--count N] [--seed S] [--data DIR]`: how precise each
-// rotation scheme is per bit.
+// `vela quant-study [--json] [--count N] [--seed S] [--data DIR] [--clip-stride K]`:
+// how precise each rotation scheme is per bit.
 //
 // For total budgets of 16..48 bits per rotation (every 4 bits) it round-trips
 // N uniform random rotations (Shoemake, fixed seed) and every animated rotation
@@ -156,9 +156,9 @@ std::vector<std::string> files_with_suffix(const std::filesystem::path& dir, con
   return files;
 }
 
-// Every animated rotation sample of the clips; files the readers reject (the ACL
-// track lists) are listed as skipped.
-ClipSet load_clip_rotations(const std::filesystem::path& data_dir) {
+// Every animated rotation sample of the clips (every `stride`-th with --clip-stride);
+// files the readers reject (the ACL track lists) are listed as skipped.
+ClipSet load_clip_rotations(const std::filesystem::path& data_dir, uint64_t stride) {
   ClipSet set;
   std::vector<std::string> files = files_with_suffix(data_dir / "acl", ".acl.sjson");
   for (std::string& f : files_with_suffix(data_dir / "bvh", ".bvh")) files.push_back(std::move(f));
@@ -173,7 +173,8 @@ ClipSet load_clip_rotations(const std::filesystem::path& data_dir) {
     set.files_read.push_back(std::filesystem::path(file).filename().string());
     for (size_t joint = 0; joint < clip.num_joints(); ++joint)
       if (clip.has_rotation[joint])
-        for (const Quatd& q : clip.rotations[joint]) set.rotations.push_back(normalize(q));
+        for (size_t i = 0; i < clip.rotations[joint].size(); i += stride)
+          set.rotations.push_back(normalize(clip.rotations[joint][i]));
   }
   return set;
 }
@@ -252,7 +253,8 @@ std::string string_array(const std::vector<std::string>& items) {
   return out;
 }
 
-void print_json(const std::vector<Row>& rows, const ClipSet& clips, size_t random_count, uint64_t seed) {
+void print_json(const std::vector<Row>& rows, const ClipSet& clips, size_t random_count, uint64_t seed,
+                uint64_t clip_stride) {
   std::vector<std::string> random, real;
   for (const Row& row : rows) {
     random.push_back(row_json(row, row.random));
@@ -266,7 +268,9 @@ void print_json(const std::vector<Row>& rows, const ClipSet& clips, size_t rando
   JsonObject o;
   o.raw("random", random_json).raw("clips", real_json);
   o.add("rotations_random", double(random_count)).add("rotations_clips", double(clips.rotations.size()));
-  o.add("seed", double(seed)).add("error", "angle between original and decoded rotation, radians");
+  o.add("seed", double(seed))
+      .add("clip_stride", double(clip_stride))
+      .add("error", "angle between original and decoded rotation, radians");
   o.raw("clip_files", string_array(clips.files_read)).raw("skipped_files", string_array(clips.skipped));
   std::printf("%s\n", o.str().c_str());
 }
@@ -296,11 +300,12 @@ int run_quant_study(Args& args) {
   const bool json = args.take_flag("--json");
   const uint64_t count = take_count(args, "--count", 1'000'000, 1, kMaxCount);
   const uint64_t seed = take_count(args, "--seed", 1, 0, ~uint64_t(0));
+  const uint64_t clip_stride = take_count(args, "--clip-stride", 1, 1, kMaxCount);
   const std::filesystem::path data_dir = data_dir_from(args);
   args.finish();
 
   const std::vector<Quatd> random = random_rotations(count, seed);
-  const ClipSet clips = load_clip_rotations(data_dir);
+  const ClipSet clips = load_clip_rotations(data_dir, clip_stride);
   if (clips.files_read.empty())
     std::fprintf(stderr, "vela quant-study: warning: no clips found under '%s' (set VELA_DATA_DIR)\n",
                  data_dir.string().c_str());
@@ -312,14 +317,14 @@ int run_quant_study(Args& args) {
     }
   }
   if (json)
-    print_json(rows, clips, random.size(), seed);
+    print_json(rows, clips, random.size(), seed, clip_stride);
   else
     print_table(rows, clips, random.size(), seed);
   return 0;
 }
 
 const Register kQuantStudy("quant-study",
-                           "quant-study [--json] [--count N] [--seed S] [--data DIR]   "
+                           "quant-study [--json] [--count N] [--seed S] [--data DIR] [--clip-stride K]   "
                            "rotation schemes' max/mean error per bit budget",
                            run_quant_study);
 

@@ -52,7 +52,8 @@ int run_sample(Args& args) {
     std::printf("%s\n", top.str().c_str());
     return 0;
   }
-  std::printf("%s at t=%g s (isa %s, variant %s)\n", path.c_str(), time, isa_name(isa), variant_name(variant));
+  std::printf("%s at t=%g s (isa %s, variant %s)\n", path.c_str(), time, isa_name(isa),
+              variant_name(variant));
   std::printf("  %-24s %-44s %-32s %s\n", "joint", "rotation (x y z w)", "translation", "scale");
   for (size_t j = 0; j < pose.size(); ++j) {
     const Transformf& x = pose[j];
@@ -63,7 +64,8 @@ int run_sample(Args& args) {
   return 0;
 }
 
-const Register kSample("sample", "sample FILE.vela --time T [--isa X] [--variant V] [--json]   local pose at T",
+const Register kSample("sample",
+                       "sample FILE.vela --time T [--isa X] [--variant V] [--json]   local pose at T",
                        run_sample);
 
 }  // namespace

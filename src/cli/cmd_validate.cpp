@@ -59,10 +59,11 @@ int run_validate(Args& args) {
   } else {
     std::printf("%s: codec %s, compressed for %s (tolerance %g), dispatch %s\n", path.c_str(),
                 codec_name(clip.codec), variant_name(clip.variant), clip.error_tolerance, isa_name(dispatch));
-    std::printf("  %-7s %-16s %12s %15s %15s\n", "isa", "variant", "max_angle", "max_translation", "vs_source");
+    std::printf("  %-7s %-16s %12s %15s %15s\n", "isa", "variant", "max_angle", "max_translation",
+                "vs_source");
     for (const ValidationResult& r : results)
-      std::printf("  %-7s %-16s %12.3g %15.3g %15.4g%s\n", isa_name(r.isa), variant_name(r.variant), r.max_angle,
-                  r.max_translation, r.max_error_vs_source,
+      std::printf("  %-7s %-16s %12.3g %15.3g %15.4g%s\n", isa_name(r.isa), variant_name(r.variant),
+                  r.max_angle, r.max_translation, r.max_error_vs_source,
                   r.max_angle <= variant_angle_bound(r.variant) ? "" : "  (above the variant's bound)");
   }
   for (const ValidationResult& r : results)

@@ -23,7 +23,8 @@ void Compressor::allocate_bits(double target) {
     for (uint32_t j = 0; j < num_joints(); ++j) {
       if (plan(TrackType(t), j).kind != TrackKind::animated) continue;
       for (int i = 0; i < 3; ++i)
-        if (highest.b[i] > 0 && plan(TrackType(t), j).bits.b[i] > lowest.b[i]) open.push_back({TrackType(t), j, i});
+        if (highest.b[i] > 0 && plan(TrackType(t), j).bits.b[i] > lowest.b[i])
+          open.push_back({TrackType(t), j, i});
     }
   }
   // Coarse steps first (fewer trials), then single bits; every field is tried

@@ -19,7 +19,8 @@ void chain_sincos(double x, double& s, double& c);
 
 // The segment [frame0, frame1) starting at pose q and turning by `angle` (radians,
 // in [0, π]) about the unit `axis` (in q's local frame) by frame1.
-RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis, double angle);
+RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis,
+                                 double angle);
 
 // The pose a velocity segment reaches at frame1: normalize(q ⊗ quat(axis, speed·span)).
 Quatd chain_end(const RotationSegment& segment);

@@ -11,9 +11,9 @@ namespace vela {
 namespace {
 
 constexpr Codec kCodecs[] = {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe};
-constexpr Variant kVariants[] = {Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5,
-                                 Variant::slerp180_poly7,  Variant::onlerp,          Variant::expmap_poly,
-                                 Variant::expmap_sincos,   Variant::nlerp};
+constexpr Variant kVariants[] = {
+    Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5, Variant::slerp180_poly7,
+    Variant::onlerp,          Variant::expmap_poly,     Variant::expmap_sincos,  Variant::nlerp};
 
 std::string dashed(std::string name) {
   std::replace(name.begin(), name.end(), '_', '-');
@@ -24,24 +24,36 @@ std::string dashed(std::string name) {
 
 const char* codec_name(Codec codec) {
   switch (codec) {
-    case Codec::velocity: return "velocity";
-    case Codec::velocity_chained: return "velocity-chained";
-    case Codec::expmap: return "expmap";
-    case Codec::keyframe: return "keyframe";
+    case Codec::velocity:
+      return "velocity";
+    case Codec::velocity_chained:
+      return "velocity-chained";
+    case Codec::expmap:
+      return "expmap";
+    case Codec::keyframe:
+      return "keyframe";
   }
   return "unknown";
 }
 
 const char* variant_name(Variant variant) {
   switch (variant) {
-    case Variant::straightforward: return "straightforward";
-    case Variant::slerp180_sincos: return "slerp180-sincos";
-    case Variant::slerp180_poly5: return "slerp180-poly5";
-    case Variant::slerp180_poly7: return "slerp180-poly7";
-    case Variant::onlerp: return "onlerp";
-    case Variant::expmap_poly: return "expmap-poly";
-    case Variant::expmap_sincos: return "expmap-sincos";
-    case Variant::nlerp: return "nlerp";
+    case Variant::straightforward:
+      return "straightforward";
+    case Variant::slerp180_sincos:
+      return "slerp180-sincos";
+    case Variant::slerp180_poly5:
+      return "slerp180-poly5";
+    case Variant::slerp180_poly7:
+      return "slerp180-poly7";
+    case Variant::onlerp:
+      return "onlerp";
+    case Variant::expmap_poly:
+      return "expmap-poly";
+    case Variant::expmap_sincos:
+      return "expmap-sincos";
+    case Variant::nlerp:
+      return "nlerp";
   }
   return "unknown";
 }
@@ -71,8 +83,10 @@ bool variant_supports(Codec codec, Variant variant) {
       return variant == Variant::straightforward || variant == Variant::slerp180_sincos ||
              variant == Variant::slerp180_poly5 || variant == Variant::slerp180_poly7 ||
              variant == Variant::onlerp;
-    case Codec::expmap: return variant == Variant::expmap_poly || variant == Variant::expmap_sincos;
-    case Codec::keyframe: return variant == Variant::nlerp;
+    case Codec::expmap:
+      return variant == Variant::expmap_poly || variant == Variant::expmap_sincos;
+    case Codec::keyframe:
+      return variant == Variant::nlerp;
   }
   return false;
 }
@@ -82,9 +96,12 @@ Variant default_variant(Codec codec) {
     case Codec::velocity:
     // Not the poly variants: they leave |q| off by up to 4.8e-6 (poly7), which the
     // error metric sees as a stretch of every descendant.
-    case Codec::velocity_chained: return Variant::slerp180_sincos;
-    case Codec::expmap: return Variant::expmap_poly;
-    case Codec::keyframe: return Variant::nlerp;
+    case Codec::velocity_chained:
+      return Variant::slerp180_sincos;
+    case Codec::expmap:
+      return Variant::expmap_poly;
+    case Codec::keyframe:
+      return Variant::nlerp;
   }
   return Variant::slerp180_sincos;
 }
@@ -94,11 +111,13 @@ uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& heade
   const uint64_t keys = header.num_keys;
   if (!rotation) return keys * header.key_bits;
   switch (codec) {
-    case Codec::velocity: return (keys - 1) * header.key_bits;
+    case Codec::velocity:
+      return (keys - 1) * header.key_bits;
     case Codec::velocity_chained:
       return (keys - 1) * header.key_bits + uint64_t(header.num_anchors) * (2u + 3u * header.bits[0]);
     case Codec::expmap:
-    case Codec::keyframe: return keys * header.key_bits;
+    case Codec::keyframe:
+      return keys * header.key_bits;
   }
   return 0;
 }

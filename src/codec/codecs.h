@@ -25,7 +25,7 @@ struct FieldBits {
 };
 
 struct RotationTrackInput {
-  std::span<const Quatd> samples;   // the source, every sample
+  std::span<const Quatd> samples;    // the source, every sample
   std::span<const uint32_t> frames;  // key frames: strictly increasing, 0 … last sample, >= 2
   FieldBits bits;
   uint32_t anchor_keys = 16;    // velocity_chained: a stored pose at least every N keys
@@ -51,12 +51,14 @@ EncodedTrack encode_bind_track();
 
 // The segment starting at key `key` of an animated rotation track.
 RotationSegment decode_velocity_key(const TrackView& view, uint32_t key);
-RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key, const RotationSegment* previous);
+RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
+                                            const RotationSegment* previous);
 RotationSegment decode_expmap_key(const TrackView& view, uint32_t key);
 RotationSegment decode_keyframe_key(const TrackView& view, uint32_t key);
 
 // Any rotation track (bind: `bind` is the value) at `frame`.
-RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bind, const RotationSegment* previous);
+RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bind,
+                                const RotationSegment* previous);
 
 struct VectorTrackInput {
   std::span<const Vec3d> samples;
@@ -71,7 +73,8 @@ VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind);
 namespace velocity_detail {
 // Axis and angle (shortest path, angle in [0, π]) turning `from` into `to` in from's frame.
 void fit(Quatd from, Quatd to, Vec3d& axis, double& angle);
-void write_velocity(quant::BitWriter& out, Vec3d axis, double angle, double angle_extent, const FieldBits& bits);
+void write_velocity(quant::BitWriter& out, Vec3d axis, double angle, double angle_extent,
+                    const FieldBits& bits);
 void read_velocity(const quant::BitReader& in, uint64_t offset, double angle_extent, const FieldBits& bits,
                    Vec3d& axis, double& angle);
 inline int velocity_bits(const FieldBits& bits) { return 2 * bits.b[1] + bits.b[2]; }

@@ -22,7 +22,8 @@ constexpr double kKeyFraction = 0.8;
 
 void check_settings(const RawClip& source, const CompressSettings& s) {
   const std::string where = source.name + ": compress: ";
-  if (!(std::isfinite(s.error) && s.error > 0)) throw Error(where + "error tolerance must be a positive number");
+  if (!(std::isfinite(s.error) && s.error > 0))
+    throw Error(where + "error tolerance must be a positive number");
   if (!(std::isfinite(s.shell) && s.shell >= 0)) throw Error(where + "shell distance must be >= 0");
   if (s.anchor_keys == 0) throw Error(where + "anchor_keys must be >= 1");
   if (!(s.anchor_seconds > 0)) throw Error(where + "anchor_seconds must be > 0");

@@ -43,9 +43,12 @@ FieldBits Compressor::initial_bits(TrackType type) const {
   if (type != TrackType::rotation) return {{22, 22, 22}};
   switch (settings_.codec) {
     case Codec::velocity:
-    case Codec::velocity_chained: return {{19, 20, 20}};
-    case Codec::expmap: return {{22, 22, 22}};
-    case Codec::keyframe: return {{19, 0, 0}};
+    case Codec::velocity_chained:
+      return {{19, 20, 20}};
+    case Codec::expmap:
+      return {{22, 22, 22}};
+    case Codec::keyframe:
+      return {{19, 0, 0}};
   }
   return {};
 }
@@ -73,20 +76,24 @@ void Compressor::classify() {
         is_constant = is_constant && angle_between(q[s], q[0]) <= threshold;
       }
       TrackPlan& p = plan(TrackType::rotation, j);
-      p.kind = is_bind ? TrackKind::bind : (is_constant || samples < 2 ? TrackKind::constant : TrackKind::animated);
+      p.kind = is_bind ? TrackKind::bind
+                       : (is_constant || samples < 2 ? TrackKind::constant : TrackKind::animated);
       p.constant_rotation = q[0];
     }
     for (const TrackType type : {TrackType::translation, TrackType::scale}) {
-      const std::vector<Vec3d>& v = type == TrackType::translation ? source_.translations[j] : source_.scales[j];
+      const std::vector<Vec3d>& v =
+          type == TrackType::translation ? source_.translations[j] : source_.scales[j];
       const Vec3d bind_value = type == TrackType::translation ? bind.translation : bind.scale;
-      const double threshold = kConstantFraction * tolerance / (type == TrackType::translation ? 1.0 : lever_j);
+      const double threshold =
+          kConstantFraction * tolerance / (type == TrackType::translation ? 1.0 : lever_j);
       bool is_bind = true, is_constant = true;
       for (uint32_t s = 0; s < samples; ++s) {
         is_bind = is_bind && vela::distance(v[s], bind_value) <= threshold;
         is_constant = is_constant && vela::distance(v[s], v[0]) <= threshold;
       }
       TrackPlan& p = plan(type, j);
-      p.kind = is_bind ? TrackKind::bind : (is_constant || samples < 2 ? TrackKind::constant : TrackKind::animated);
+      p.kind = is_bind ? TrackKind::bind
+                       : (is_constant || samples < 2 ? TrackKind::constant : TrackKind::animated);
       p.constant_vector = v[0];
     }
     for (const TrackType type : {TrackType::rotation, TrackType::translation, TrackType::scale}) {
@@ -104,7 +111,9 @@ void Compressor::update(TrackType type, uint32_t joint) {
   TrackPlan& p = plan(type, joint);
   const Transformd& bind = source_.skeleton.bind_pose[joint];
   switch (p.kind) {
-    case TrackKind::bind: p.encoded = encode_bind_track(); break;
+    case TrackKind::bind:
+      p.encoded = encode_bind_track();
+      break;
     case TrackKind::constant:
       p.encoded = type == TrackType::rotation ? encode_constant_rotation(p.constant_rotation)
                                               : encode_constant_vector(p.constant_vector);
@@ -129,9 +138,15 @@ void Compressor::update(TrackType type, uint32_t joint) {
   }
   const TrackView view = p.encoded.view(source_.num_samples, settings_.codec);
   switch (type) {
-    case TrackType::rotation: decode_track_samples(view, bind.rotation, poses_.rotations(joint)); break;
-    case TrackType::translation: decode_track_samples(view, bind.translation, poses_.translations(joint)); break;
-    case TrackType::scale: decode_track_samples(view, bind.scale, poses_.scales(joint)); break;
+    case TrackType::rotation:
+      decode_track_samples(view, bind.rotation, poses_.rotations(joint));
+      break;
+    case TrackType::translation:
+      decode_track_samples(view, bind.translation, poses_.translations(joint));
+      break;
+    case TrackType::scale:
+      decode_track_samples(view, bind.scale, poses_.scales(joint));
+      break;
   }
   poses_.mark_changed(joint);
 }
@@ -186,7 +201,8 @@ CompressedClip Compressor::assemble() const {
       const uint64_t bits = track_payload_bits(settings_.codec, t == 0, h);
       if (bits != p.encoded.bits.bit_size())
         throw Error(clip.name + ": internal error: a track's layout (" + std::to_string(bits) +
-                    " bits) disagrees with its encoding (" + std::to_string(p.encoded.bits.bit_size()) + " bits)");
+                    " bits) disagrees with its encoding (" + std::to_string(p.encoded.bits.bit_size()) +
+                    " bits)");
       const quant::BitReader reader(p.encoded.const_bytes());
       for (uint64_t at = 0; at < bits; at += 32) {
         const int chunk = int(std::min<uint64_t>(32, bits - at));

@@ -23,9 +23,12 @@ namespace {
 Quatd evaluate_rotation(Codec codec, const RotationSegment& s, double u) {
   switch (codec) {
     case Codec::velocity:
-    case Codec::velocity_chained: return evaluate_velocity(s, u);
-    case Codec::expmap: return evaluate_expmap(s, u);
-    case Codec::keyframe: return evaluate_keyframe(s, u);
+    case Codec::velocity_chained:
+      return evaluate_velocity(s, u);
+    case Codec::expmap:
+      return evaluate_expmap(s, u);
+    case Codec::keyframe:
+      return evaluate_keyframe(s, u);
   }
   return s.q;
 }
@@ -44,7 +47,8 @@ void decode_track_samples(const TrackView& view, Quatd bind, std::span<Quatd> ou
   for (uint32_t key = 0; key + 1 < view.header.num_keys; ++key) {
     segment = decode_rotation(view, view.frames[key], bind, previous);
     previous = &segment;
-    const uint32_t end = key + 2 == view.header.num_keys ? std::min(segment.frame1, last) : segment.frame1 - 1;
+    const uint32_t end =
+        key + 2 == view.header.num_keys ? std::min(segment.frame1, last) : segment.frame1 - 1;
     for (uint32_t f = segment.frame0; f <= end && f <= last; ++f)
       out[f] = evaluate_rotation(view.codec, segment, double(f - segment.frame0));
   }
@@ -58,20 +62,20 @@ void decode_track_samples(const TrackView& view, Vec3d bind, std::span<Vec3d> ou
   const uint32_t last = uint32_t(out.size()) - 1;
   for (uint32_t key = 0; key + 1 < view.header.num_keys; ++key) {
     const VectorSegment segment = decode_vector(view, view.frames[key], bind);
-    const uint32_t end = key + 2 == view.header.num_keys ? std::min(segment.frame1, last) : segment.frame1 - 1;
+    const uint32_t end =
+        key + 2 == view.header.num_keys ? std::min(segment.frame1, last) : segment.frame1 - 1;
     for (uint32_t f = segment.frame0; f <= end && f <= last; ++f)
       out[f] = evaluate_vector(segment, double(f - segment.frame0));
   }
 }
 
 DecodedPoses::DecodedPoses(const RawClip& source, double shell)
-    : source_(source),
-      evaluator_(source, shell),
-      joints_(source.num_joints()),
-      samples_(source.num_samples) {
+    : source_(source), evaluator_(source, shell), joints_(source.num_joints()), samples_(source.num_samples) {
   distances_.resize(joints_);
   for (size_t j = 0; j < joints_; ++j)
-    distances_[j] = shell > 0 ? shell : (j < source.skeleton.vertex_distance.size() ? source.skeleton.vertex_distance[j] : 0.0);
+    distances_[j] =
+        shell > 0 ? shell
+                  : (j < source.skeleton.vertex_distance.size() ? source.skeleton.vertex_distance[j] : 0.0);
   const size_t values = joints_ * samples_;
   rotations_.resize(values);
   translations_.resize(values);
@@ -161,7 +165,8 @@ void measure_through_runtime(const CompressedClip& clip, Variant variant, Decode
   for (uint32_t j = 0; j < uint32_t(n); ++j) {
     const Transformd& bind = clip.skeleton.bind_pose[j];
     decode_track_samples(track_view(clip, TrackType::rotation, j), bind.rotation, poses.rotations(j));
-    decode_track_samples(track_view(clip, TrackType::translation, j), bind.translation, poses.translations(j));
+    decode_track_samples(track_view(clip, TrackType::translation, j), bind.translation,
+                         poses.translations(j));
     decode_track_samples(track_view(clip, TrackType::scale, j), bind.scale, poses.scales(j));
   }
 #endif
@@ -169,7 +174,8 @@ void measure_through_runtime(const CompressedClip& clip, Variant variant, Decode
   poses.refresh();
 }
 
-ErrorReport runtime_error_report(const CompressedClip& clip, const RawClip& source, Variant variant, double shell) {
+ErrorReport runtime_error_report(const CompressedClip& clip, const RawClip& source, Variant variant,
+                                 double shell) {
   DecodedPoses poses(source, shell);
   measure_through_runtime(clip, variant, poses);
   return poses.report();

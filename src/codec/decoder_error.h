@@ -34,7 +34,9 @@ class DecodedPoses {
 
   // A track's lossy values (one per sample); call mark_changed(joint) after writing.
   std::span<Quatd> rotations(uint32_t joint) { return {&rotations_[size_t(joint) * samples_], samples_}; }
-  std::span<Vec3d> translations(uint32_t joint) { return {&translations_[size_t(joint) * samples_], samples_}; }
+  std::span<Vec3d> translations(uint32_t joint) {
+    return {&translations_[size_t(joint) * samples_], samples_};
+  }
   std::span<Vec3d> scales(uint32_t joint) { return {&scales_[size_t(joint) * samples_], samples_}; }
   void mark_changed(uint32_t joint) { changed_[joint] = 1; }
   // Re-measures every joint below a changed one.
@@ -45,11 +47,15 @@ class DecodedPoses {
   double max_error() const;
   ErrorReport report() const;
 
-  Quatd lossy_rotation(uint32_t joint, uint32_t sample) const { return rotations_[size_t(joint) * samples_ + sample]; }
+  Quatd lossy_rotation(uint32_t joint, uint32_t sample) const {
+    return rotations_[size_t(joint) * samples_ + sample];
+  }
   Vec3d lossy_translation(uint32_t joint, uint32_t sample) const {
     return translations_[size_t(joint) * samples_ + sample];
   }
-  Vec3d lossy_scale(uint32_t joint, uint32_t sample) const { return scales_[size_t(joint) * samples_ + sample]; }
+  Vec3d lossy_scale(uint32_t joint, uint32_t sample) const {
+    return scales_[size_t(joint) * samples_ + sample];
+  }
   const Transformd& source_object(uint32_t joint, uint32_t sample) const {
     return evaluator_.source_object(sample)[joint];
   }
@@ -75,6 +81,7 @@ class DecodedPoses {
 void measure_through_runtime(const CompressedClip& clip, Variant variant, DecodedPoses& poses);
 
 // The run-time measurement alone, as compress() reports it.
-ErrorReport runtime_error_report(const CompressedClip& clip, const RawClip& source, Variant variant, double shell);
+ErrorReport runtime_error_report(const CompressedClip& clip, const RawClip& source, Variant variant,
+                                 double shell);
 
 }  // namespace vela::codec

@@ -38,7 +38,8 @@ EncodedTrack encode_expmap_track(const RotationTrackInput& in) {
   std::vector<Vec3d> logs(n);
   Vec3d previous{0, 0, 0};
   for (size_t k = 0; k < n; ++k) {
-    Vec3d v = k == 0 ? quat_log(in.samples[in.frames[0]]) : quat_log_continuous(in.samples[in.frames[k]], previous);
+    Vec3d v =
+        k == 0 ? quat_log(in.samples[in.frames[0]]) : quat_log_continuous(in.samples[in.frames[k]], previous);
     if (length(v) > kRebaseAbove) v = other_representative(v);
     logs[k] = previous = v;
   }
@@ -49,9 +50,11 @@ EncodedTrack encode_expmap_track(const RotationTrackInput& in) {
     for (const Vec3d& v : logs) lo = std::min(lo, v[c]), hi = std::max(hi, v[c]);
     ranges[c] = float_range(lo, hi);
   }
-  track.params = {ranges[0].min, ranges[1].min, ranges[2].min, ranges[0].extent, ranges[1].extent, ranges[2].extent};
+  track.params = {ranges[0].min,    ranges[1].min,    ranges[2].min,
+                  ranges[0].extent, ranges[1].extent, ranges[2].extent};
   for (const Vec3d& v : logs)
-    for (int c = 0; c < 3; ++c) track.bits.write(encode_field(v[c], ranges[c].range(), in.bits.b[c]), in.bits.b[c]);
+    for (int c = 0; c < 3; ++c)
+      track.bits.write(encode_field(v[c], ranges[c].range(), in.bits.b[c]), in.bits.b[c]);
   track.frames.assign(in.frames.begin(), in.frames.end());
   TrackHeader& h = track.header;
   h.kind = TrackKind::animated;

@@ -72,10 +72,11 @@ void Compressor::insert_keys(double target) {
           }
         }
         if (!(best.weight > 0))
-          throw Error(describe(source_, j, s, e, target) +
-                      " and no track of its chain can be refined further (each is at its widest fields where it "
-                      "errs, or a constant of a single-sample clip): its values may span a range fixed point cannot "
-                      "resolve");
+          throw Error(
+              describe(source_, j, s, e, target) +
+              " and no track of its chain can be refined further (each is at its widest fields where it "
+              "errs, or a constant of a single-sample clip): its values may span a range fixed point cannot "
+              "resolve");
         TrackPlan& p = plan(best.type, best.joint);
         std::vector<Candidate>& list = candidates[size_t(best.type)][best.joint];
         const size_t segments = p.kind == TrackKind::animated ? p.frames.size() - 1 : 1;

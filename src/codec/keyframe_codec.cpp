@@ -8,7 +8,8 @@ namespace vela::codec {
 EncodedTrack encode_keyframe_track(const RotationTrackInput& in) {
   const int bits = in.bits.b[0];
   EncodedTrack track;
-  for (const uint32_t frame : in.frames) track.bits.write(quant::encode_smallest_three(in.samples[frame], bits), 2 + 3 * bits);
+  for (const uint32_t frame : in.frames)
+    track.bits.write(quant::encode_smallest_three(in.samples[frame], bits), 2 + 3 * bits);
   track.frames.assign(in.frames.begin(), in.frames.end());
   TrackHeader& h = track.header;
   h.kind = TrackKind::animated;
@@ -27,7 +28,8 @@ RotationSegment decode_keyframe_key(const TrackView& view, uint32_t key) {
   s.frame0 = view.frames[key];
   s.frame1 = view.frames[key + 1];
   s.q = quant::decode_smallest_three(in.read(offset, 2 + 3 * bits), bits);
-  s.q1 = align_to(quant::decode_smallest_three(in.read(offset + view.header.key_bits, 2 + 3 * bits), bits), s.q);
+  s.q1 =
+      align_to(quant::decode_smallest_three(in.read(offset + view.header.key_bits, 2 + 3 * bits), bits), s.q);
   s.axis = {1, 0, 0};
   s.speed = 0;
   return s;

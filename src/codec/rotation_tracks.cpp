@@ -9,9 +9,12 @@ namespace vela::codec {
 FieldBits min_rotation_bits(Codec codec) {
   switch (codec) {
     case Codec::velocity:
-    case Codec::velocity_chained: return {{4, 4, 1}};
-    case Codec::expmap: return {{1, 1, 1}};
-    case Codec::keyframe: return {{4, 0, 0}};
+    case Codec::velocity_chained:
+      return {{4, 4, 1}};
+    case Codec::expmap:
+      return {{1, 1, 1}};
+    case Codec::keyframe:
+      return {{4, 0, 0}};
   }
   return {};
 }
@@ -19,9 +22,12 @@ FieldBits min_rotation_bits(Codec codec) {
 FieldBits max_rotation_bits(Codec codec) {
   switch (codec) {
     case Codec::velocity:
-    case Codec::velocity_chained: return {{20, 24, 28}};
-    case Codec::expmap: return {{28, 28, 28}};
-    case Codec::keyframe: return {{20, 0, 0}};
+    case Codec::velocity_chained:
+      return {{20, 24, 28}};
+    case Codec::expmap:
+      return {{28, 28, 28}};
+    case Codec::keyframe:
+      return {{20, 0, 0}};
   }
   return {};
 }
@@ -29,13 +35,18 @@ FieldBits max_rotation_bits(Codec codec) {
 FieldBits min_vector_bits() { return {{0, 0, 0}}; }
 FieldBits max_vector_bits() { return {{30, 30, 30}}; }
 
-EncodedTrack encode_rotation_track(Codec codec, const RotationTrackInput& input, std::vector<Quatd>* chain_poses) {
+EncodedTrack encode_rotation_track(Codec codec, const RotationTrackInput& input,
+                                   std::vector<Quatd>* chain_poses) {
   if (input.frames.size() < 2) throw Error("encode: an animated rotation track needs at least 2 keys");
   switch (codec) {
-    case Codec::velocity: return encode_velocity_track(input);
-    case Codec::velocity_chained: return encode_velocity_chained_track(input, chain_poses);
-    case Codec::expmap: return encode_expmap_track(input);
-    case Codec::keyframe: return encode_keyframe_track(input);
+    case Codec::velocity:
+      return encode_velocity_track(input);
+    case Codec::velocity_chained:
+      return encode_velocity_chained_track(input, chain_poses);
+    case Codec::expmap:
+      return encode_expmap_track(input);
+    case Codec::keyframe:
+      return encode_keyframe_track(input);
   }
   throw Error("encode: unknown codec " + std::to_string(int(codec)));
 }
@@ -52,20 +63,27 @@ EncodedTrack encode_constant_rotation(Quatd q) {
 
 EncodedTrack encode_bind_track() { return {}; }
 
-RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bind, const RotationSegment* previous) {
+RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bind,
+                                const RotationSegment* previous) {
   switch (view.header.kind) {
-    case TrackKind::bind: return constant_rotation_segment(normalize(bind));
+    case TrackKind::bind:
+      return constant_rotation_segment(normalize(bind));
     case TrackKind::constant:
       return constant_rotation_segment(normalize(Quatd(double(view.params[0]), double(view.params[1]),
                                                        double(view.params[2]), double(view.params[3]))));
-    case TrackKind::animated: break;
+    case TrackKind::animated:
+      break;
   }
   const uint32_t key = segment_key(view.frames, frame);
   switch (view.codec) {
-    case Codec::velocity: return decode_velocity_key(view, key);
-    case Codec::velocity_chained: return decode_velocity_chained_key(view, key, previous);
-    case Codec::expmap: return decode_expmap_key(view, key);
-    case Codec::keyframe: return decode_keyframe_key(view, key);
+    case Codec::velocity:
+      return decode_velocity_key(view, key);
+    case Codec::velocity_chained:
+      return decode_velocity_chained_key(view, key, previous);
+    case Codec::expmap:
+      return decode_expmap_key(view, key);
+    case Codec::keyframe:
+      return decode_keyframe_key(view, key);
   }
   throw Error("decode: unknown codec " + std::to_string(int(view.codec)));
 }

@@ -12,7 +12,8 @@ namespace {
 
 const TrackHeader& header_of(const CompressedClip& clip, TrackType type, uint32_t joint) {
   const std::vector<TrackHeader>& list =
-      type == TrackType::rotation ? clip.rotations : (type == TrackType::translation ? clip.translations : clip.scales);
+      type == TrackType::rotation ? clip.rotations
+                                  : (type == TrackType::translation ? clip.translations : clip.scales);
   if (joint >= list.size())
     throw Error(clip.name + ": decode: joint " + std::to_string(joint) + " has no track (the clip has " +
                 std::to_string(list.size()) + ")");
@@ -41,11 +42,13 @@ TrackView track_view(const CompressedClip& clip, TrackType type, uint32_t joint)
   view.params = checked_span(clip.params, h.first_param, h.num_params, "params", clip, joint);
   if (h.kind == TrackKind::animated) {
     if (h.num_keys < 2)
-      throw Error(clip.name + ": decode: joint " + std::to_string(joint) + ": an animated track needs 2 keys");
+      throw Error(clip.name + ": decode: joint " + std::to_string(joint) +
+                  ": an animated track needs 2 keys");
     view.frames = checked_span(clip.key_frames, h.first_key, h.num_keys, "key frames", clip, joint);
     view.anchors = checked_span(clip.anchor_keys, h.first_anchor, h.num_anchors, "anchors", clip, joint);
     const uint64_t bits = track_payload_bits(clip.codec, type == TrackType::rotation, h);
-    if (h.bit_offset > uint64_t(clip.payload.size()) * 8 || bits > uint64_t(clip.payload.size()) * 8 - h.bit_offset)
+    if (h.bit_offset > uint64_t(clip.payload.size()) * 8 ||
+        bits > uint64_t(clip.payload.size()) * 8 - h.bit_offset)
       throw Error(clip.name + ": decode: joint " + std::to_string(joint) + ": keys go past the payload");
   }
   return view;
@@ -63,7 +66,8 @@ FloatRange float_range(double lo, double hi) {
   r.min = float(lo);
   while (double(r.min) > lo) r.min = std::nextafter(r.min, -std::numeric_limits<float>::infinity());
   r.extent = float(hi - double(r.min));
-  while (double(r.min) + double(r.extent) < hi) r.extent = std::nextafter(r.extent, std::numeric_limits<float>::infinity());
+  while (double(r.min) + double(r.extent) < hi)
+    r.extent = std::nextafter(r.extent, std::numeric_limits<float>::infinity());
   return r;
 }
 

@@ -13,10 +13,12 @@ EncodedTrack encode_vector_track(const VectorTrackInput& in) {
   FloatRange ranges[3];
   for (int c = 0; c < 3; ++c) {
     double lo = in.samples[in.frames[0]][c], hi = lo;
-    for (const uint32_t f : in.frames) lo = std::min(lo, in.samples[f][c]), hi = std::max(hi, in.samples[f][c]);
+    for (const uint32_t f : in.frames)
+      lo = std::min(lo, in.samples[f][c]), hi = std::max(hi, in.samples[f][c]);
     ranges[c] = float_range(lo, hi);
   }
-  track.params = {ranges[0].min, ranges[1].min, ranges[2].min, ranges[0].extent, ranges[1].extent, ranges[2].extent};
+  track.params = {ranges[0].min,    ranges[1].min,    ranges[2].min,
+                  ranges[0].extent, ranges[1].extent, ranges[2].extent};
   for (const uint32_t f : in.frames)
     for (int c = 0; c < 3; ++c)
       track.bits.write(encode_field(in.samples[f][c], ranges[c].range(), in.bits.b[c]), in.bits.b[c]);
@@ -58,10 +60,13 @@ Vec3d read_value(const TrackView& view, uint32_t key) {
 
 VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind) {
   switch (view.header.kind) {
-    case TrackKind::bind: return constant_vector_segment(bind);
+    case TrackKind::bind:
+      return constant_vector_segment(bind);
     case TrackKind::constant:
-      return constant_vector_segment({double(view.params[0]), double(view.params[1]), double(view.params[2])});
-    case TrackKind::animated: break;
+      return constant_vector_segment(
+          {double(view.params[0]), double(view.params[1]), double(view.params[2])});
+    case TrackKind::animated:
+      break;
   }
   const uint32_t key = segment_key(view.frames, frame);
   VectorSegment s;

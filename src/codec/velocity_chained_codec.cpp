@@ -92,7 +92,8 @@ EncodedTrack encode_velocity_chained_track(const RotationTrackInput& in, std::ve
   }
   EncodedTrack track;
   track.params = {range.extent};
-  for (size_t k = 0; k + 1 < n; ++k) write_velocity(track.bits, chain.axes[k], chain.angles[k], range.extent, bits);
+  for (size_t k = 0; k + 1 < n; ++k)
+    write_velocity(track.bits, chain.axes[k], chain.angles[k], range.extent, bits);
   for (const uint64_t code : anchor_codes) track.bits.write(code, pose_bits(bits));
   track.frames.assign(in.frames.begin(), in.frames.end());
   track.anchors = anchors;
@@ -125,7 +126,8 @@ RotationSegment segment_from(const TrackView& view, const FieldBits& bits, uint3
 
 }  // namespace
 
-RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key, const RotationSegment* previous) {
+RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
+                                            const RotationSegment* previous) {
   const FieldBits bits = bits_of(view.header);
   if (view.anchors.empty() || view.anchors[0] != 0)
     throw Error("decode: a velocity_chained track must have an anchor at key 0");

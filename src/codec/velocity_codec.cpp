@@ -18,7 +18,8 @@ void fit(Quatd from, Quatd to, Vec3d& axis, double& angle) {
   if (!(angle > 0)) axis = {1, 0, 0}, angle = 0;
 }
 
-void write_velocity(quant::BitWriter& out, Vec3d axis, double angle, double angle_extent, const FieldBits& bits) {
+void write_velocity(quant::BitWriter& out, Vec3d axis, double angle, double angle_extent,
+                    const FieldBits& bits) {
   const quant::OctCode code = quant::encode_octahedral_precise(axis, bits.b[1]);
   out.write(code.u, bits.b[1]);
   out.write(code.v, bits.b[1]);

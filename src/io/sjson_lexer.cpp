@@ -140,7 +140,11 @@ Token SjsonLexer::next() {
 
 std::string quoted(std::string_view text) {
   constexpr size_t kMaxShown = 40;
-  return "'" + std::string(text.substr(0, kMaxShown)) + (text.size() > kMaxShown ? "...'" : "'");
+  // Appended piece by piece: g++ 12 warns falsely (-Wrestrict) on "lit" + std::string.
+  std::string out(1, '\'');
+  out.append(text.substr(0, kMaxShown));
+  out.append(text.size() > kMaxShown ? "...'" : "'");
+  return out;
 }
 
 std::string decode_string(std::string_view raw) {

@@ -17,8 +17,9 @@ void sample_batch(std::span<const Instance> instances, unsigned threads) {
     const Instance& in = instances[i];
     if (!in.context) throw Error("sample_batch: instance " + std::to_string(i) + " has no context");
     if (in.out.size() < in.context->clip().num_joints())
-      throw Error("sample_batch: instance " + std::to_string(i) + ": output holds " + std::to_string(in.out.size()) +
-                  " joints, its clip has " + std::to_string(in.context->clip().num_joints()));
+      throw Error("sample_batch: instance " + std::to_string(i) + ": output holds " +
+                  std::to_string(in.out.size()) + " joints, its clip has " +
+                  std::to_string(in.context->clip().num_joints()));
   }
   struct Work {
     const Instance* instances;

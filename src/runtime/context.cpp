@@ -65,7 +65,8 @@ void write_rotation(Context::State& s, size_t j, const RotationSegment& seg) {
       r.a[c][j] = float(q[c]);
       r.b[c][j] = float(q1[c]);
     }
-    r.rate[j] = seg.frame1 == kForever || seg.frame1 <= seg.frame0 ? 0.0f : float(1.0 / (seg.frame1 - seg.frame0));
+    r.rate[j] =
+        seg.frame1 == kForever || seg.frame1 <= seg.frame0 ? 0.0f : float(1.0 / (seg.frame1 - seg.frame0));
     return;
   }
   // Velocity codecs: e = q ⊗ (axis, 0), 90° from q in 4D, in double before rounding.
@@ -93,7 +94,8 @@ bool stale(const int32_t* frame0, const int32_t* frame1, size_t j, int32_t frame
 
 // Calls load(j) for every real joint whose lane in (frame0, frame1) is stale.
 template <class Load>
-void refresh_channel(Context::State& s, const int32_t* frame0, const int32_t* frame1, int32_t frame, Load load) {
+void refresh_channel(Context::State& s, const int32_t* frame0, const int32_t* frame1, int32_t frame,
+                     Load load) {
   const size_t blocks = s.kernels->find_stale(frame0, frame1, s.padded, frame, s.stale_blocks.data());
   for (size_t b = 0; b < blocks; ++b) {
     const size_t first = size_t(s.stale_blocks[b]) * simd::kBlock;
@@ -132,9 +134,8 @@ void Context::State::prepare(double time) {
   refresh_channel(*this, translation.frame0, translation.frame1, frame, [&](size_t j) {
     write_vector(translation, j, fetch_translation(*clip, uint32_t(j), pos.frame));
   });
-  refresh_channel(*this, scale.frame0, scale.frame1, frame, [&](size_t j) {
-    write_vector(scale, j, fetch_scale(*clip, uint32_t(j), pos.frame));
-  });
+  refresh_channel(*this, scale.frame0, scale.frame1, frame,
+                  [&](size_t j) { write_vector(scale, j, fetch_scale(*clip, uint32_t(j), pos.frame)); });
   args.frame = frame;
   args.frac = float(pos.frac);
 }
@@ -145,11 +146,12 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
   check_clip_shape(clip);
   if (!variant_supports(clip.codec, variant))
     throw Error(std::string("decoder variant '") + variant_name(variant) + "' cannot play the " +
-                codec_name(clip.codec) + " codec (default for it: " + variant_name(default_variant(clip.codec)) +
-                ")");
+                codec_name(clip.codec) +
+                " codec (default for it: " + variant_name(default_variant(clip.codec)) + ")");
   if (!isa_supported(isa))
-    throw Error(std::string("instruction set '") + isa_name(isa) +
-                "' is not supported by this CPU or operating system (best supported: " + isa_name(best_isa()) + ")");
+    throw Error(
+        std::string("instruction set '") + isa_name(isa) +
+        "' is not supported by this CPU or operating system (best supported: " + isa_name(best_isa()) + ")");
   State& s = *state_;
   s.clip = &clip;
   s.variant = variant;

@@ -15,11 +15,16 @@ constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx
 
 const char* isa_name(Isa isa) {
   switch (isa) {
-    case Isa::scalar: return "scalar";
-    case Isa::sse2: return "sse2";
-    case Isa::sse41: return "sse41";
-    case Isa::avx2: return "avx2";
-    case Isa::avx512: return "avx512";
+    case Isa::scalar:
+      return "scalar";
+    case Isa::sse2:
+      return "sse2";
+    case Isa::sse41:
+      return "sse41";
+    case Isa::avx2:
+      return "avx2";
+    case Isa::avx512:
+      return "avx512";
   }
   return "unknown";
 }
@@ -36,11 +41,16 @@ Isa parse_isa(const std::string& name) {
 bool isa_supported(Isa isa) {
   const simd::CpuFeatures& f = simd::cpu_features();
   switch (isa) {
-    case Isa::scalar: return true;
-    case Isa::sse2: return f.sse2;
-    case Isa::sse41: return f.sse41;
-    case Isa::avx2: return f.avx2_fma;
-    case Isa::avx512: return f.avx512;
+    case Isa::scalar:
+      return true;
+    case Isa::sse2:
+      return f.sse2;
+    case Isa::sse41:
+      return f.sse41;
+    case Isa::avx2:
+      return f.avx2_fma;
+    case Isa::avx512:
+      return f.avx512;
   }
   return false;
 }
@@ -64,11 +74,15 @@ Isa default_isa() {
 
 size_t isa_width(Isa isa) {
   switch (isa) {
-    case Isa::scalar: return 1;
+    case Isa::scalar:
+      return 1;
     case Isa::sse2:
-    case Isa::sse41: return 4;
-    case Isa::avx2: return 8;
-    case Isa::avx512: return 16;
+    case Isa::sse41:
+      return 4;
+    case Isa::avx2:
+      return 8;
+    case Isa::avx512:
+      return 16;
   }
   return 1;
 }

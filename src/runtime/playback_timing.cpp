@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <ctime>
 #include <random>
 #include <span>
 #include <vector>
@@ -33,11 +34,22 @@ PlaybackMode parse_playback_mode(const std::string& name) {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+// Seconds on the chosen clock. Thread CPU time is read with clock_gettime (a
+// system call, ~0.1-0.5 us): negligible against batches of >= min_batch_seconds.
+class Stopwatch {
+ public:
+  explicit Stopwatch(TimingClock clock) : clock_(clock) {}
+  double now() const {
+    if (clock_ == TimingClock::wall)
+      return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+  }
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
+ private:
+  TimingClock clock_;
+};
 
 // Where a pose goes: an array of transforms, or SoA streams in one pool with a
 // small gap between streams (streams 4 KiB apart alias in the L1 cache).
@@ -81,7 +93,8 @@ class PlaybackRunner {
         settings_(settings),
         buffer_(clip.num_joints(), settings.layout),
         duration_(clip.duration()),
-        step_(1.0 / settings.playback_rate) {
+        step_(1.0 / settings.playback_rate),
+        watch_(settings.clock) {
     std::mt19937 rng(settings.seed);
     std::uniform_real_distribution<double> uniform(0.0, duration_);
     random_times_.resize(kRandomTimes);
@@ -113,20 +126,20 @@ class PlaybackRunner {
 
   double run_sequential(uint64_t poses) {
     Context& context = persistent_.front();
-    const auto start = Clock::now();
+    const double start = watch_.now();
     for (uint64_t i = 0; i < poses; ++i) {
       buffer_.sample_into(context, time_);
       time_ += step_;
       if (time_ > duration_) time_ = 0;  // loop: the next pose starts the clip again
     }
-    return seconds_since(start);
+    return watch_.now() - start;
   }
 
   double run_random(uint64_t poses) {
     Context& context = persistent_.front();
-    const auto start = Clock::now();
+    const double start = watch_.now();
     for (uint64_t i = 0; i < poses; ++i) buffer_.sample_into(context, next_random_time());
-    return seconds_since(start);
+    return watch_.now() - start;
   }
 
   double run_cold(uint64_t poses) {
@@ -137,9 +150,9 @@ class PlaybackRunner {
       const size_t n = size_t(std::min<uint64_t>(poses, cold_pool_size()));
       pool.clear();
       for (size_t i = 0; i < n; ++i) pool.emplace_back(clip_, settings_.variant, settings_.isa);
-      const auto start = Clock::now();
+      const double start = watch_.now();
       for (Context& context : pool) buffer_.sample_into(context, next_random_time());
-      seconds += seconds_since(start);
+      seconds += watch_.now() - start;
       poses -= n;
     }
     return seconds;
@@ -154,6 +167,7 @@ class PlaybackRunner {
   std::vector<double> random_times_;
   size_t next_random_ = 0;
   std::vector<Context> persistent_;
+  Stopwatch watch_;
 };
 
 void check_settings(const CompressedClip& clip, const PlaybackTimingSettings& s) {
@@ -178,11 +192,12 @@ void check_settings(const CompressedClip& clip, const PlaybackTimingSettings& s)
 uint64_t calibrate_and_warm_up(PlaybackRunner& runner, const PlaybackTimingSettings& s, uint64_t& poses) {
   poses = 0;
   double seconds = 0;
-  const auto start = Clock::now();
+  const Stopwatch watch(s.clock);
+  const double start = watch.now();
   do {
     seconds += runner.run(runner.chunk());
     poses += runner.chunk();
-  } while (seconds_since(start) < s.warmup_seconds);
+  } while (watch.now() - start < s.warmup_seconds);
   const double per_pose = seconds / double(poses);
   uint64_t batch = s.min_batch_poses;
   if (per_pose > 0) batch = std::max<uint64_t>(batch, uint64_t(std::ceil(s.min_batch_seconds / per_pose)));
@@ -190,9 +205,12 @@ uint64_t calibrate_and_warm_up(PlaybackRunner& runner, const PlaybackTimingSetti
   return (batch + chunk - 1) / chunk * chunk;
 }
 
-double median_of_sorted(const std::vector<double>& v) {
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+// Quantile q of sorted values, interpolating linearly between neighbours.
+double quantile_of_sorted(const std::vector<double>& v, double q) {
+  const double at = q * double(v.size() - 1);
+  const size_t below = size_t(at);
+  if (below + 1 >= v.size()) return v.back();
+  return v[below] + (at - double(below)) * (v[below + 1] - v[below]);
 }
 
 }  // namespace
@@ -216,12 +234,13 @@ PlaybackTiming time_playback(const CompressedClip& clip, const PlaybackTimingSet
   result.repetitions = settings.repetitions;
   result.poses_per_repetition = batch;
   result.warmup_poses = warmup_poses;
-  result.ns_per_pose = median_of_sorted(ns_per_pose);
+  result.ns_per_pose = quantile_of_sorted(ns_per_pose, 0.5);
   result.ns_per_joint = result.ns_per_pose / double(result.joints);
   result.ns_per_pose_min = ns_per_pose.front();
   result.ns_per_pose_max = ns_per_pose.back();
-  result.spread =
-      result.ns_per_pose > 0 ? (result.ns_per_pose_max - result.ns_per_pose_min) / result.ns_per_pose : 0;
+  const double iqr = quantile_of_sorted(ns_per_pose, 0.75) - quantile_of_sorted(ns_per_pose, 0.25);
+  result.spread = result.ns_per_pose > 0 ? iqr / result.ns_per_pose : 0;
+  result.clock = settings.clock;
   if (settings.mode == PlaybackMode::cold)
     result.note = "fresh contexts built in pools outside the timed region; clip data warm in cache";
   return result;

@@ -21,9 +21,12 @@ Quatd exact_rotation(Codec codec, const RotationSegment& s, double u) {
   if (s.frame1 == kForever) return s.q;
   switch (codec) {
     case Codec::velocity:
-    case Codec::velocity_chained: return evaluate_velocity(s, u);
-    case Codec::expmap: return evaluate_expmap(s, u);
-    case Codec::keyframe: return evaluate_keyframe(s, u);
+    case Codec::velocity_chained:
+      return evaluate_velocity(s, u);
+    case Codec::expmap:
+      return evaluate_expmap(s, u);
+    case Codec::keyframe:
+      return evaluate_keyframe(s, u);
   }
   return s.q;
 }

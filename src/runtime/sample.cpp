@@ -10,8 +10,8 @@ namespace {
 static_assert(sizeof(Transformf) == 10 * sizeof(float), "the kernels write Transformf as 10 packed floats");
 
 [[noreturn]] void too_small(const Context::State& s, const char* what, size_t have) {
-  throw Error(std::string("sample: ") + what + " holds " + std::to_string(have) + " joints, clip '" + s.clip->name +
-              "' has " + std::to_string(s.joints));
+  throw Error(std::string("sample: ") + what + " holds " + std::to_string(have) + " joints, clip '" +
+              s.clip->name + "' has " + std::to_string(s.joints));
 }
 
 }  // namespace
@@ -19,9 +19,9 @@ static_assert(sizeof(Transformf) == 10 * sizeof(float), "the kernels write Trans
 void sample(Context& context, double time, const PoseSoA& out) {
   Context::State& s = context.state();
   if (out.capacity < s.joints) too_small(s, "PoseSoA capacity", out.capacity);
-  float* const streams[10] = {out.rotation[0],    out.rotation[1],    out.rotation[2], out.rotation[3],
-                              out.translation[0], out.translation[1], out.translation[2],
-                              out.scale[0],       out.scale[1],       out.scale[2]};
+  float* const streams[10] = {out.rotation[0],    out.rotation[1],    out.rotation[2],    out.rotation[3],
+                              out.translation[0], out.translation[1], out.translation[2], out.scale[0],
+                              out.scale[1],       out.scale[2]};
   for (float* p : streams)
     if (!p && s.joints) throw Error("sample: a PoseSoA stream is null");
   s.prepare(time);

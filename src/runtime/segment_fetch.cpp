@@ -45,7 +45,8 @@ RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint3
   const TrackHeader& track = clip.rotations[joint];
   if (track.kind == TrackKind::bind) return constant_rotation(clip.skeleton.bind_pose[joint].rotation);
   const RotationSegment* previous =
-      cached && track.kind == TrackKind::animated && in_next_segment(clip, track, *cached, frame) ? cached : nullptr;
+      cached && track.kind == TrackKind::animated && in_next_segment(clip, track, *cached, frame) ? cached
+                                                                                                  : nullptr;
   RotationSegment s = decode_rotation_segment(clip, joint, frame, previous);
   if (track.kind == TrackKind::constant || s.frame1 == kForever) {
     const uint32_t key = s.key;
@@ -76,8 +77,9 @@ void check_clip_shape(const CompressedClip& clip) {
   const auto fail = [&](const std::string& what) {
     throw Error("clip '" + clip.name + "': " + what + " (runtime needs one track of each kind per joint)");
   };
-  if (clip.skeleton.bind_pose.size() != n) fail("bind pose has " + std::to_string(clip.skeleton.bind_pose.size()) +
-                                                " values for " + std::to_string(n) + " joints");
+  if (clip.skeleton.bind_pose.size() != n)
+    fail("bind pose has " + std::to_string(clip.skeleton.bind_pose.size()) + " values for " +
+         std::to_string(n) + " joints");
   if (clip.rotations.size() != n) fail(std::to_string(clip.rotations.size()) + " rotation tracks");
   if (clip.translations.size() != n) fail(std::to_string(clip.translations.size()) + " translation tracks");
   if (clip.scales.size() != n) fail(std::to_string(clip.scales.size()) + " scale tracks");
