@@ -30,8 +30,10 @@ set(VELA_DEFAULT_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PAT
 # Flags for every vela target. Contraction is off so that scalar arithmetic is the
 # same on every ISA (the chained codec depends on it); kernels fuse explicitly.
 add_library(vela_flags INTERFACE)
+# -Wno-restrict: g++ 12 reports impossible overlaps in std::string concatenation
+# (GCC bug 105329) in inlined library code, in tests and sources alike.
 target_compile_options(vela_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
-                       $<$<BOOL:${VELA_WERROR}>:-Werror>)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${VELA_WERROR}>:-Werror>)
 if(VELA_SANITIZE)
   target_compile_options(vela_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
                          -fno-omit-frame-pointer)

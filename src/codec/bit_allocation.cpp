@@ -53,6 +53,4 @@ void Compressor::allocate_bits(double target) {
   }
 }
 
-void Compressor::remove_keys(double target) { (void)target; }
-
 }  // namespace vela::codec

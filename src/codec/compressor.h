@@ -46,8 +46,6 @@ class Compressor {
   void insert_keys(double target);
   // Narrows fields while the clip stays within target.
   void allocate_bits(double target);
-  // Removes keys while the clip stays within target.
-  void remove_keys(double target);
 
   // Estimated stored size in bits (payload, params, key frames as gaps).
   uint64_t estimated_bits() const;
