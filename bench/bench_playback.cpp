@@ -1,7 +1,8 @@
-// Playback of one instance: sequential (60 Hz, looping), random access and cold,
-// for every clip × codec × variant × ISA. One iteration is one whole local pose
-// (rotation, translation and scale of every joint) written.
+// Playback of one instance: sequential (60 Hz, looping), no_crossing (the kernels
+// alone), random access and cold, for every clip × codec × variant × ISA. One iteration is one whole local
+// pose (rotation, translation and scale of every joint) written.
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <span>
 #include <vector>
@@ -59,6 +60,21 @@ void run_sequential(benchmark::State& state, const CompressedClip& clip, Variant
   }
 }
 
+// Times inside one source frame interval: no track crosses a key, so nothing is
+// refreshed and the figure is the kernels' alone (arithmetic, loads, stores).
+void run_no_crossing(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa) {
+  Context context(clip, variant, isa);
+  std::vector<Transformf> out(clip.num_joints());
+  const double frame = 1.0 / clip.sample_rate;
+  const double start = clip.num_samples > 2 ? std::floor(double(clip.num_samples / 2)) * frame : 0.0;
+  sample(context, start, std::span<Transformf>(out));  // the one refresh, untimed
+  uint32_t i = 0;
+  for (auto _ : state) {
+    sample(context, start + frame * (0.05 + 0.9 * double(i++ & 15) / 16.0), std::span<Transformf>(out));
+    benchmark::ClobberMemory();
+  }
+}
+
 void run_random(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa) {
   Context context(clip, variant, isa);
   std::vector<Transformf> out(clip.num_joints());
@@ -105,6 +121,7 @@ void run_playback(benchmark::State& state, const BenchInfo& info) {
   }
   if (info.mode == "sequential") run_sequential(state, *clip, info.variant, info.isa, false);
   if (info.mode == "sequential_soa") run_sequential(state, *clip, info.variant, info.isa, true);
+  if (info.mode == "no_crossing") run_no_crossing(state, *clip, info.variant, info.isa);
   if (info.mode == "random") run_random(state, *clip, info.variant, info.isa);
   if (info.mode == "cold") run_cold(state, *clip, info.variant, info.isa);
   set_pose_counters(state, 1.0, clip->num_joints());
@@ -126,7 +143,7 @@ void register_playback_benchmarks() {
       for (const Variant variant : variants_of(codec))
         for (const Isa isa : supported_isas()) {
           BenchInfo info{"playback", "", clip, codec, variant, isa, 1};
-          for (const char* mode : {"sequential", "random", "cold"}) {
+          for (const char* mode : {"sequential", "no_crossing", "random", "cold"}) {
             info.mode = mode;
             register_one(info);
           }

@@ -96,7 +96,8 @@ class Summary {
                  "codec has no straightforward decoder), `×b` = speed-up of this ISA against scalar for the "
                  "same decoder.\n");
     for (size_t clip = 0; clip < clips().size(); ++clip)
-      for (const char* mode : {"sequential", "sequential_soa", "random", "cold"}) print_playback(clip, mode);
+      for (const char* mode : {"sequential", "sequential_soa", "no_crossing", "random", "cold"})
+        print_playback(clip, mode);
     print_goals();
     print_others("crowd", "Crowd (1000 instances, 60 Hz each)");
     print_others("local_to_object", "Local-to-object, one whole pose (float)");
@@ -116,7 +117,9 @@ class Summary {
     return nullptr;
   }
 
-  static bool per_joint(const std::string& mode) { return mode.rfind("sequential", 0) == 0; }
+  static bool per_joint(const std::string& mode) {
+    return mode.rfind("sequential", 0) == 0 || mode == "no_crossing";
+  }
   static double value(const Measured& m, const std::string& mode) {
     return per_joint(mode) ? m.ns_per_joint : m.ns_per_pose;
   }

@@ -398,16 +398,23 @@ TEST(VelaFile, LoadedCompressedClipSamplesBitForBit) {
     expect_same(result.clip, loaded);
     EXPECT_EQ(result.compressed_bytes, compressed_size(loaded));
     std::vector<Transformd> a(raw.num_joints()), b(raw.num_joints());
-    std::vector<Transformf> fa(raw.num_joints()), fb(raw.num_joints());
-    Context ca(result.clip), cb(loaded);
     for (double t = 0; t <= raw.duration() + 0.05; t += 0.07) {
       sample_reference(result.clip, t, a);
       sample_reference(loaded, t, b);
-      sample(ca, t, fa);
-      sample(cb, t, fb);
       ASSERT_EQ(std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformd)), 0)
           << codec_name(codec) << " t=" << t;
-      ASSERT_EQ(std::memcmp(fa.data(), fb.data(), fa.size() * sizeof(Transformf)), 0) << codec_name(codec);
+    }
+    // Every run-time path, on every instruction set this machine has.
+    for (const Isa isa : {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512}) {
+      if (!isa_supported(isa)) continue;
+      std::vector<Transformf> fa(raw.num_joints()), fb(raw.num_joints());
+      Context ca(result.clip, cs.variant, isa), cb(loaded, cs.variant, isa);
+      for (double t = 0; t <= raw.duration() + 0.05; t += 0.07) {
+        sample(ca, t, fa);
+        sample(cb, t, fb);
+        ASSERT_EQ(std::memcmp(fa.data(), fb.data(), fa.size() * sizeof(Transformf)), 0)
+            << codec_name(codec) << " on " << isa_name(isa) << " t=" << t;
+      }
     }
   }
 }
