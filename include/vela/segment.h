@@ -10,6 +10,7 @@
 
 #include <cstdint>
 
+#include "vela/compressed_clip.h"
 #include "vela/math.h"
 
 namespace vela {
@@ -40,5 +41,7 @@ Quatd evaluate_velocity(const RotationSegment& s, double u);  // q ⊗ quat(axis
 Quatd evaluate_expmap(const RotationSegment& s, double u);    // exp(v0 + u·delta)
 Quatd evaluate_keyframe(const RotationSegment& s, double u);  // nlerp(q, q1, u/(frame1−frame0))
 Vec3d evaluate_vector(const VectorSegment& s, double u);      // value + u·velocity
+// The exact rotation model of `codec` (one of the three above).
+Quatd evaluate_rotation(Codec codec, const RotationSegment& s, double u);
 
 }  // namespace vela

@@ -18,22 +18,6 @@
 #endif
 
 namespace vela::codec {
-namespace {
-
-Quatd evaluate_rotation(Codec codec, const RotationSegment& s, double u) {
-  switch (codec) {
-    case Codec::velocity:
-    case Codec::velocity_chained:
-      return evaluate_velocity(s, u);
-    case Codec::expmap:
-      return evaluate_expmap(s, u);
-    case Codec::keyframe:
-      return evaluate_keyframe(s, u);
-  }
-  return s.q;
-}
-
-}  // namespace
 
 void decode_track_samples(const TrackView& view, Quatd bind, std::span<Quatd> out) {
   if (view.header.kind != TrackKind::animated) {

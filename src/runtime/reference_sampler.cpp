@@ -18,17 +18,7 @@ double local_u(const runtime::FramePosition& pos, uint32_t frame0) {
 }
 
 Quatd exact_rotation(Codec codec, const RotationSegment& s, double u) {
-  if (s.frame1 == kForever) return s.q;
-  switch (codec) {
-    case Codec::velocity:
-    case Codec::velocity_chained:
-      return evaluate_velocity(s, u);
-    case Codec::expmap:
-      return evaluate_expmap(s, u);
-    case Codec::keyframe:
-      return evaluate_keyframe(s, u);
-  }
-  return s.q;
+  return s.frame1 == kForever ? s.q : evaluate_rotation(codec, s, u);
 }
 
 }  // namespace
