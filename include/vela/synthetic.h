@@ -13,8 +13,8 @@ struct SyntheticClipSettings {
   uint32_t samples = 240;
   double sample_rate = 30.0;
   uint32_t seed = 1;
-  double bone_length = 10.0;       // units between a joint and its children
-  double max_speed = 3.0;          // radians per second, per rotation component
+  double bone_length = 10.0;  // units between a joint and its children
+  double max_speed = 3.0;     // radians per second, per rotation component
   bool animate_root_translation = true;
 };
 

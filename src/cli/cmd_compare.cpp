@@ -67,8 +67,10 @@ int run_compare(Args& args) {
   args.finish();
   if (files.empty()) throw Error("compare: give at least one clip file");
 
-  if (markdown) std::printf("| clip | codec | ratio | max error | keys | seconds |\n|---|---|---|---|---|---|\n");
-  else std::printf("%-28s %-17s %8s %10s %8s %8s\n", "clip", "codec", "ratio", "max_error", "keys", "seconds");
+  if (markdown)
+    std::printf("| clip | codec | ratio | max error | keys | seconds |\n|---|---|---|---|---|---|\n");
+  else
+    std::printf("%-28s %-17s %8s %10s %8s %8s\n", "clip", "codec", "ratio", "max_error", "keys", "seconds");
   std::vector<Totals> totals(codecs.size());
   for (const std::string& file : files) {
     const RawClip clip = read_clip(file);
@@ -77,8 +79,9 @@ int run_compare(Args& args) {
       settings.codec = codecs[c];
       settings.variant = default_variant(codecs[c]);
       const CompressResult r = compress(clip, settings);
-      print_row(markdown, clip_label(file), codec_name(codecs[c]), double(r.raw_bytes) / double(r.compressed_bytes),
-                r.error.max_error, r.clip.total_keys(), r.seconds);
+      print_row(markdown, clip_label(file), codec_name(codecs[c]),
+                double(r.raw_bytes) / double(r.compressed_bytes), r.error.max_error, r.clip.total_keys(),
+                r.seconds);
       Totals& t = totals[c];
       t.raw += r.raw_bytes;
       t.compressed += r.compressed_bytes;

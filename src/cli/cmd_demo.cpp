@@ -49,9 +49,9 @@ void print_compression(const RawClip& clip, const CompressResult& r, uint64_t fi
               variant_name(r.clip.variant), r.clip.error_tolerance, r.clip.shell_distance);
   std::printf("  joints %zu, samples %u at %.6g Hz, duration %.3f s\n", clip.num_joints(), clip.num_samples,
               clip.sample_rate, clip.duration());
-  std::printf("  raw %llu B -> compressed %llu B (file %llu B): ratio %.2f:1\n", (unsigned long long)r.raw_bytes,
-              (unsigned long long)r.compressed_bytes, (unsigned long long)file_bytes,
-              double(r.raw_bytes) / double(r.compressed_bytes));
+  std::printf("  raw %llu B -> compressed %llu B (file %llu B): ratio %.2f:1\n",
+              (unsigned long long)r.raw_bytes, (unsigned long long)r.compressed_bytes,
+              (unsigned long long)file_bytes, double(r.raw_bytes) / double(r.compressed_bytes));
   const std::string worst = e.worst_joint >= 0 ? clip.skeleton.names[size_t(e.worst_joint)] : "-";
   std::printf("  error vs source: max %.6g (joint %s at %.4f s), mean %.3g; %llu keys; %.2f s\n", e.max_error,
               worst.c_str(), e.worst_time, e.mean_error, (unsigned long long)r.clip.total_keys(), r.seconds);
@@ -70,7 +70,8 @@ uint64_t check_round_trip(const CompressedClip& clip) {
     sample(a, i / clip.sample_rate, pa);
     sample(b, i / clip.sample_rate, pb);
     if (std::memcmp(pa.data(), pb.data(), pa.size() * sizeof(Transformf)) != 0)
-      throw Error("demo: the saved and reloaded clip does not sample identically (sample " + std::to_string(i) + ")");
+      throw Error("demo: the saved and reloaded clip does not sample identically (sample " +
+                  std::to_string(i) + ")");
   }
   std::printf("\nfile: saved %llu B, loaded back, samples bit-identical at all %u source samples\n",
               (unsigned long long)bytes, clip.num_samples);
@@ -78,7 +79,8 @@ uint64_t check_round_trip(const CompressedClip& clip) {
 }
 
 bool print_validation(const CompressedClip& clip, const RawClip& source) {
-  std::printf("\nvalidation against the double-precision reference (every source sample + 256 random times)\n");
+  std::printf(
+      "\nvalidation against the double-precision reference (every source sample + 256 random times)\n");
   std::printf("  %-7s %-16s %12s %12s %10s %14s\n", "isa", "variant", "max_angle", "bound", "max_transl",
               "error_vs_src");
   bool all_pass = true;
@@ -102,15 +104,16 @@ PlaybackTiming time_sequential(const CompressedClip& clip, Isa isa, Variant vari
 void print_speed(const CompressedClip& clip) {
   std::printf("\nsampling speed (whole local transform, sequential 60 Hz looping, median of repetitions)\n");
   const bool velocity = clip.codec == Codec::velocity || clip.codec == Codec::velocity_chained;
-  const PlaybackTiming base = time_sequential(clip, Isa::scalar, velocity ? Variant::straightforward : clip.variant);
+  const PlaybackTiming base =
+      time_sequential(clip, Isa::scalar, velocity ? Variant::straightforward : clip.variant);
   for (const Isa isa : {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512}) {
     if (!isa_supported(isa)) {
       std::printf("  %-7s not supported by this CPU/OS: skipped\n", isa_name(isa));
       continue;
     }
     const PlaybackTiming t = time_sequential(clip, isa, clip.variant);
-    std::printf("  %-7s %-16s %8.1f ns/pose %7.2f ns/joint (spread %4.1f%%)  %5.1fx scalar %s\n", isa_name(isa),
-                variant_name(clip.variant), t.ns_per_pose, t.ns_per_joint, 100 * t.spread,
+    std::printf("  %-7s %-16s %8.1f ns/pose %7.2f ns/joint (spread %4.1f%%)  %5.1fx scalar %s\n",
+                isa_name(isa), variant_name(clip.variant), t.ns_per_pose, t.ns_per_joint, 100 * t.spread,
                 base.ns_per_pose / t.ns_per_pose, variant_name(base.variant));
   }
 }

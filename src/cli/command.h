@@ -13,7 +13,7 @@ namespace vela::cli {
 class Args {
  public:
   explicit Args(std::vector<std::string> words) : words_(std::move(words)) {}
-  bool take_flag(const std::string& name);                        // "--json"
+  bool take_flag(const std::string& name);                         // "--json"
   std::optional<std::string> take_value(const std::string& name);  // "--error 0.01" or "--error=0.01"
   double take_double(const std::string& name, double fallback);
   std::string take_positional(const std::string& what);  // throws if missing

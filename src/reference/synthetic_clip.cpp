@@ -1,8 +1,8 @@
-#include "vela/synthetic.h"
-
 #include <cmath>
 #include <random>
 #include <string>
+
+#include "vela/synthetic.h"
 
 namespace vela {
 namespace {

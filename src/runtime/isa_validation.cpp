@@ -11,9 +11,9 @@
 namespace vela {
 namespace {
 
-constexpr Variant kAllVariants[] = {Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5,
-                                    Variant::slerp180_poly7,  Variant::onlerp,          Variant::expmap_poly,
-                                    Variant::expmap_sincos,   Variant::nlerp};
+constexpr Variant kAllVariants[] = {
+    Variant::straightforward, Variant::slerp180_sincos, Variant::slerp180_poly5, Variant::slerp180_poly7,
+    Variant::onlerp,          Variant::expmap_poly,     Variant::expmap_sincos,  Variant::nlerp};
 constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
 
 std::vector<double> probe_times(const CompressedClip& clip, const ValidationSettings& settings) {
@@ -30,7 +30,8 @@ double max_abs_difference(Vec3d a, Vec3d b) {
 }
 
 // Deviation of one ISA × variant from the reference at the given times.
-void compare_with_reference(const CompressedClip& clip, const std::vector<double>& times, ValidationResult& r) {
+void compare_with_reference(const CompressedClip& clip, const std::vector<double>& times,
+                            ValidationResult& r) {
   Context context(clip, r.variant, r.isa);
   const size_t n = clip.num_joints();
   std::vector<Transformf> lossy(n);
@@ -41,9 +42,9 @@ void compare_with_reference(const CompressedClip& clip, const std::vector<double
     for (size_t j = 0; j < n; ++j) {
       const Quatd q(lossy[j].rotation);
       r.max_angle = std::max(r.max_angle, angle_between(normalize(q), exact[j].rotation));
-      r.max_translation = std::max({r.max_translation,
-                                    max_abs_difference(Vec3d(lossy[j].translation), exact[j].translation),
-                                    max_abs_difference(Vec3d(lossy[j].scale), exact[j].scale)});
+      r.max_translation =
+          std::max({r.max_translation, max_abs_difference(Vec3d(lossy[j].translation), exact[j].translation),
+                    max_abs_difference(Vec3d(lossy[j].scale), exact[j].scale)});
     }
   }
 }
@@ -72,8 +73,8 @@ std::vector<ValidationResult> validate_runtime(const CompressedClip& clip, const
       r.isa = isa;
       r.variant = variant;
       compare_with_reference(clip, times, r);
-      r.max_error_vs_source = source ? error_vs_source(clip, *source, isa, variant)
-                                     : std::numeric_limits<double>::quiet_NaN();
+      r.max_error_vs_source =
+          source ? error_vs_source(clip, *source, isa, variant) : std::numeric_limits<double>::quiet_NaN();
       results.push_back(r);
     }
   }
@@ -82,9 +83,12 @@ std::vector<ValidationResult> validate_runtime(const CompressedClip& clip, const
 
 double variant_angle_bound(Variant variant) {
   switch (variant) {
-    case Variant::slerp180_poly5: return 3e-4;
-    case Variant::onlerp: return 1e-3;
-    default: return 2e-6;
+    case Variant::slerp180_poly5:
+      return 3e-4;
+    case Variant::onlerp:
+      return 1e-3;
+    default:
+      return 2e-6;
   }
 }
 
