@@ -35,8 +35,10 @@ add_library(vela_flags INTERFACE)
 target_compile_options(vela_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
                        $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${VELA_WERROR}>:-Werror>)
 if(VELA_SANITIZE)
+  # g++ 12 with -fsanitize=address reports maybe-uninitialized falsely inside the
+  # standard library (std::regex, std::function); the Release build keeps the warning.
   target_compile_options(vela_flags INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-                         -fno-omit-frame-pointer)
+                         -fno-omit-frame-pointer $<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>)
   target_link_options(vela_flags INTERFACE -fsanitize=address,undefined)
 endif()
 if(VELA_PROFILE)
