@@ -29,7 +29,7 @@ configure_and_build() {
   local dir=$1
   shift
   local werror=OFF
-  [ -n "${CI:-}" ] && werror=ON
+  [ -n "${CI:-}" ] && werror=${VELA_WERROR:-ON}
   cmake -S "$ROOT" -B "$dir" -DVELA_WERROR=$werror "$@" >/dev/null
   cmake --build "$dir" -j "$JOBS"
 }
@@ -50,7 +50,10 @@ case "${1:-}" in
     ;;
   sanitize)
     install_missing_packages
-    configure_and_build build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVELA_SANITIZE=ON -DVELA_BUILD_BENCH=OFF
+    # Warnings are errors in the Release build (./make.sh test); instrumented builds
+    # only report them, since g++ 12 warns falsely inside libstdc++ under ASan.
+    VELA_WERROR=OFF configure_and_build build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVELA_SANITIZE=ON \
+      -DVELA_BUILD_BENCH=OFF
     VELA_DATA_DIR=$(data_dir) ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
       ctest --test-dir build/sanitize --output-on-failure -j "$JOBS"
     ;;
