@@ -50,8 +50,8 @@ case "${1:-}" in
     ;;
   sanitize)
     install_missing_packages
-    # Warnings are errors in the Release build (./make.sh test); instrumented builds
-    # only report them, since g++ 12 warns falsely inside libstdc++ under ASan.
+    # Warnings are errors in the Release build (./make.sh test); the instrumented builds
+    # (sanitize, fuzz) only report them, since g++ 12 warns falsely inside libstdc++ under ASan.
     VELA_WERROR=OFF configure_and_build build/sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVELA_SANITIZE=ON \
       -DVELA_BUILD_BENCH=OFF
     VELA_DATA_DIR=$(data_dir) ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
@@ -59,7 +59,7 @@ case "${1:-}" in
     ;;
   fuzz)
     install_missing_packages
-    CXX=clang++ configure_and_build build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVELA_BUILD_FUZZ=ON \
+    CXX=clang++ VELA_WERROR=OFF configure_and_build build/fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DVELA_BUILD_FUZZ=ON \
       -DVELA_BUILD_TESTS=OFF -DVELA_BUILD_BENCH=OFF
     VELA_DATA_DIR=$(data_dir) "$ROOT/fuzz/run.sh" build/fuzz "${FUZZ_SECONDS:-60}"
     ;;
