@@ -61,7 +61,7 @@ TEST(CodecTracks, ChainedDecodeIsTheEncodersChainBitForBit) {
   const codec::EncodedTrack track = codec::encode_rotation_track(
       Codec::velocity_chained, input_for(q, frames, {{14, 12, 12}}), &encoder_poses);
   ASSERT_EQ(encoder_poses.size(), frames.size() - 1);
-  ASSERT_GT(track.anchors.size(), 10u);
+  ASSERT_GT(track.anchors.size(), 5u);
   const codec::TrackView view = track.view(samples, Codec::velocity_chained);
   RotationSegment previous;
   for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
@@ -84,7 +84,7 @@ TEST(CodecTracks, ChainedErrorDoesNotAccumulate) {
   codec::encode_rotation_track(Codec::velocity_chained, in, &poses);
   double worst = 0;
   for (size_t k = 0; k < poses.size(); ++k) worst = std::max(worst, angle_between(poses[k], q[frames[k]]));
-  // One velocity's quantization (12-bit axis and angle), not 2000 of them.
+  // One velocity's quantization (a grid of 2^−12 rad), not 2000 of them.
   EXPECT_LT(worst, 2e-3);
 }
 
@@ -96,7 +96,8 @@ TEST(CodecTracks, EveryCodecReachesTheSourceAtItsKeys) {
     const codec::FieldBits bits = codec::max_rotation_bits(codec);
     const codec::EncodedTrack track = codec::encode_rotation_track(codec, input_for(q, frames, bits));
     const codec::TrackView view = track.view(samples, codec);
-    ASSERT_EQ(track.bits.bit_size(), track_payload_bits(codec, true, track.header)) << codec_name(codec);
+    ASSERT_EQ(track.bits.bit_size(), track_payload_bits(codec, true, track.header, track.const_bytes()))
+        << codec_name(codec);
     const RotationSegment* previous = nullptr;
     RotationSegment s;
     for (uint32_t k = 0; k + 1 < frames.size(); ++k) {

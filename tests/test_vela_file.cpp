@@ -8,10 +8,12 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "codec/codecs.h"
 #include "io/crc32.h"
 #include "io/vela_format.h"
 #include "vela/compress.h"
@@ -36,7 +38,32 @@ struct TrackSpec {
   uint8_t bits[4] = {0, 0, 0, 0};
   uint16_t key_bits = 0;
   uint64_t gap_before = 0;  // unused payload bits before the track's keys
+  // velocity_chained rotations: keys encoded by the codec (the payload's block widths
+  // must be real); its header fields and bits replace the ones above.
+  std::shared_ptr<const codec::EncodedTrack> encoded;
 };
+
+// Copies `count` bits of `from` into `to` at bit `at` (LSB first, as BitWriter).
+void copy_bits(std::span<const uint8_t> from, uint64_t count, std::vector<uint8_t>& to, uint64_t at) {
+  for (uint64_t i = 0; i < count; ++i) {
+    const uint8_t bit = (from[size_t(i / 8)] >> (i % 8)) & 1;
+    uint8_t& byte = to[size_t((at + i) / 8)];
+    byte = uint8_t((byte & ~(1u << ((at + i) % 8))) | (bit << ((at + i) % 8)));
+  }
+}
+
+// A velocity_chained rotation track over `frames` of a 16-sample clip, encoded by the codec.
+std::shared_ptr<const codec::EncodedTrack> chained_keys(const std::vector<uint32_t>& frames,
+                                                        uint8_t pose_bits, uint8_t grid_bits) {
+  std::vector<Quatd> samples;
+  for (uint32_t s = 0; s < 16; ++s)
+    samples.push_back(normalize(Quatd(0.3 * std::sin(0.4 * s), 0.1 * s, 0.2, 1.0)));
+  codec::RotationTrackInput in;
+  in.samples = samples;
+  in.frames = frames;
+  in.bits = {{pose_bits, grid_bits, 0}};
+  return std::make_shared<const codec::EncodedTrack>(codec::encode_velocity_chained_track(in, nullptr));
+}
 
 // Lays tracks out like the compressor does (running offsets), in joint-major or
 // kind-major order, with random params and payload.
@@ -48,6 +75,7 @@ CompressedClip assemble(CompressedClip clip, const std::vector<std::array<TrackS
   clip.translations.assign(joints.size(), {});
   clip.scales.assign(joints.size(), {});
   uint64_t bit = 0;
+  std::vector<std::pair<uint64_t, std::shared_ptr<const codec::EncodedTrack>>> placed;
   for (uint64_t i = 0; i < 3 * joints.size(); ++i) {
     const fmt::TrackSlot slot = fmt::track_slot(kind_major, i, uint32_t(joints.size()));
     const TrackSpec& spec = joints[slot.joint][slot.kind];
@@ -56,6 +84,10 @@ CompressedClip assemble(CompressedClip clip, const std::vector<std::array<TrackS
     if (spec.kind == TrackKind::bind && bind_at_zero) continue;
     std::copy(std::begin(spec.bits), std::end(spec.bits), h.bits);
     h.key_bits = spec.key_bits;
+    if (spec.encoded) {
+      std::copy(std::begin(spec.encoded->header.bits), std::end(spec.encoded->header.bits), h.bits);
+      h.key_bits = spec.encoded->header.key_bits;
+    }
     h.num_keys =
         spec.kind == TrackKind::animated ? uint32_t(spec.frames.size()) : spec.kind == TrackKind::constant;
     h.first_key = uint32_t(clip.key_frames.size());
@@ -63,15 +95,19 @@ CompressedClip assemble(CompressedClip clip, const std::vector<std::array<TrackS
     h.first_anchor = uint32_t(clip.anchor_keys.size());
     h.num_params = spec.num_params;
     h.num_anchors = uint32_t(spec.anchors.size());
-    const uint64_t bits = track_payload_bits(clip.codec, slot.kind == 0, h);
+    const uint64_t bits =
+        spec.encoded ? spec.encoded->bits.bit_size() : track_payload_bits(clip.codec, slot.kind == 0, h, {});
     h.bit_offset = bit + (bits > 0 ? spec.gap_before : 0);
     if (bits > 0) bit = h.bit_offset + bits;
+    if (spec.encoded) placed.push_back({h.bit_offset, spec.encoded});
     clip.key_frames.insert(clip.key_frames.end(), spec.frames.begin(), spec.frames.end());
     clip.anchor_keys.insert(clip.anchor_keys.end(), spec.anchors.begin(), spec.anchors.end());
     for (uint32_t p = 0; p < spec.num_params; ++p) clip.params.push_back(real(rng));
   }
   clip.payload.resize(size_t((bit + 7) / 8) + 3);  // a few spare bytes: the codec may keep data after keys
   for (uint8_t& b : clip.payload) b = uint8_t(rng());
+  for (const auto& [at, track] : placed)
+    copy_bits(track->const_bytes(), track->bits.bit_size(), clip.payload, at);
   return clip;
 }
 
@@ -100,12 +136,14 @@ CompressedClip skeleton_of_three(Codec codec, Variant variant) {
 // a payload gap; joint-major order.
 CompressedClip chained_clip() {
   std::vector<std::array<TrackSpec, 3>> j(3);
-  j[0][0] = {TrackKind::animated, {0, 3, 4, 9, 15}, {0, 2}, 1, {8, 10, 12, 0}, 32, 0};
-  j[0][1] = {TrackKind::animated, {0, 7, 15}, {}, 6, {5, 6, 7, 0}, 18, 5};
-  j[1][0] = {TrackKind::constant, {}, {}, 4, {}, 0, 0};
-  j[1][1] = {TrackKind::constant, {}, {}, 3, {}, 0, 0};
-  j[2][0] = {TrackKind::animated, {0, 15}, {0}, 1, {6, 7, 9, 0}, 23, 0};
-  j[2][2] = {TrackKind::animated, {}, {}, 6, {1, 1, 1, 0}, 3, 0};
+  j[0][0] = {TrackKind::animated, {0, 3, 4, 9, 15}, {0}, 0, {}, 0, 0, {}};
+  j[0][0].encoded = chained_keys(j[0][0].frames, 8, 10);
+  j[0][1] = {TrackKind::animated, {0, 7, 15}, {}, 6, {5, 6, 7, 0}, 18, 5, {}};
+  j[1][0] = {TrackKind::constant, {}, {}, 4, {}, 0, 0, {}};
+  j[1][1] = {TrackKind::constant, {}, {}, 3, {}, 0, 0, {}};
+  j[2][0] = {TrackKind::animated, {0, 15}, {0}, 0, {}, 0, 0, {}};
+  j[2][0].encoded = chained_keys(j[2][0].frames, 6, 7);
+  j[2][2] = {TrackKind::animated, {}, {}, 6, {1, 1, 1, 0}, 3, 0, {}};
   for (uint32_t f = 0; f < 16; ++f) j[2][2].frames.push_back(f);
   return assemble(skeleton_of_three(Codec::velocity_chained, Variant::slerp180_poly7), j, false, false, 7);
 }
@@ -113,10 +151,10 @@ CompressedClip chained_clip() {
 // keyframe codec, kind-major order (as the compressor writes), bind tracks all zero.
 CompressedClip keyframe_clip() {
   std::vector<std::array<TrackSpec, 3>> j(3);
-  j[0][0] = {TrackKind::animated, {0, 1, 8, 15}, {}, 0, {12, 0, 0, 0}, 38, 0};
-  j[1][1] = {TrackKind::animated, {0, 5, 15}, {}, 6, {0, 0, 4, 0}, 4, 0};
-  j[2][0] = {TrackKind::constant, {}, {}, 4, {}, 0, 0};
-  j[2][2] = {TrackKind::constant, {}, {}, 3, {}, 0, 0};
+  j[0][0] = {TrackKind::animated, {0, 1, 8, 15}, {}, 0, {12, 0, 0, 0}, 38, 0, {}};
+  j[1][1] = {TrackKind::animated, {0, 5, 15}, {}, 6, {0, 0, 4, 0}, 4, 0, {}};
+  j[2][0] = {TrackKind::constant, {}, {}, 4, {}, 0, 0, {}};
+  j[2][2] = {TrackKind::constant, {}, {}, 3, {}, 0, 0, {}};
   return assemble(skeleton_of_three(Codec::keyframe, Variant::nlerp), j, true, true, 11);
 }
 
@@ -269,16 +307,16 @@ TEST(VelaFile, SerializeRejectsInconsistentClips) {
   rejects(c, "bind track");
   c = chained_clip();
   c.payload.resize(1);
-  rejects(c, "pass the end of the payload");
+  rejects(c, "do not fit in the payload");
   c = chained_clip();
   c.anchor_keys[0] = 1;
   rejects(c, "anchors start at key 0");
   c = chained_clip();
-  c.rotations[0].bits[1] = 2;  // the octahedral axis needs at least 4 bits
-  rejects(c, "outside [4, 24]");
+  c.rotations[0].bits[1] = 30;  // a velocity grid finer than 2^−26 rad
+  rejects(c, "outside [4, 26]");
   c = chained_clip();
-  c.rotations[0].key_bits = 31;
-  rejects(c, "field widths make 32");
+  c.rotations[0].key_bits = 31;  // velocity-chained keys have no fixed size
+  rejects(c, "field widths make 0");
   c = chained_clip();
   c.skeleton.parents[1] = 2;
   rejects(c, "parent");
@@ -344,9 +382,9 @@ TEST(VelaFile, RejectsWrongMagicAndVersion) {
   magic[1] = 'X';
   EXPECT_NE(load_error(magic).find("wrong magic"), std::string::npos) << load_error(magic);
   std::vector<uint8_t> version = bytes;
-  put<uint32_t>(version, fmt::kVersionAt, 2);
+  put<uint32_t>(version, fmt::kVersionAt, 1);  // version 1 chained its velocities differently
   reseal(version);
-  EXPECT_NE(load_error(version).find("format version 2 is not supported"), std::string::npos);
+  EXPECT_NE(load_error(version).find("format version 1 is not supported"), std::string::npos);
   EXPECT_NE(load_error({}).find("too short"), std::string::npos);
   std::vector<uint8_t> longer = bytes;
   longer.push_back(0);

@@ -10,6 +10,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -41,7 +42,7 @@ enum class TrackKind : uint8_t { bind = 0, constant = 1, animated = 2 };
 struct TrackHeader {
   TrackKind kind = TrackKind::bind;
   uint8_t bits[4] = {0, 0, 0, 0};  // codec-specific field widths of one key
-  uint16_t key_bits = 0;           // bits of one key (its stride in the payload)
+  uint16_t key_bits = 0;           // bits of one key (its stride in the payload; 0 for velocity_chained)
   uint32_t num_keys = 0;           // constant: 1; animated: >= 2
   uint32_t first_key = 0;          // index of key 0 in CompressedClip::key_frames
   uint32_t first_param = 0;        // index into CompressedClip::params
@@ -86,15 +87,20 @@ Variant parse_variant(const std::string& name);
 bool variant_supports(Codec codec, Variant variant);
 Variant default_variant(Codec codec);
 
-// Bits a track occupies in `payload` from its bit_offset (the one formula the
+// Bits a track occupies in `payload` from its bit_offset (the one function the
 // codecs, the file and the loader share). Layout of animated tracks, per codec:
 //  velocity:         (num_keys − 1) records of key_bits: pose, axis, angle (the
 //                    last key only ends the last segment, nothing is stored for it)
-//  velocity_chained: (num_keys − 1) records of key_bits: axis, angle; then
-//                    num_anchors full poses of 2 + 3·bits[0] bits (smallest three)
+//  velocity_chained: num_anchors full poses (smallest three) with their block
+//                    offsets, then blocks of 16 velocities whose widths each
+//                    block's header gives (src/codec/velocity_chained_codec.cpp);
+//                    the size is read from `payload`, so the track must lie in it
 //  expmap, keyframe: num_keys records of key_bits
 //  translations and scales: num_keys records of key_bits
 // Constant and bind tracks store nothing in the payload (constants are params).
-uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& header);
+// Returns kInvalidTrackBits if a velocity_chained track's blocks do not fit.
+inline constexpr uint64_t kInvalidTrackBits = ~uint64_t(0);
+uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& header,
+                            std::span<const uint8_t> payload);
 
 }  // namespace vela

@@ -23,7 +23,7 @@
 
 namespace vela {
 
-inline constexpr uint32_t kVelaFormatVersion = 1;
+inline constexpr uint32_t kVelaFormatVersion = 2;
 
 // Documented limits of the loader (and of serialize_vela, which refuses to write
 // a file the loader would reject).

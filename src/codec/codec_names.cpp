@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <string>
 
+#include "codec/codecs.h"
 #include "vela/compressed_clip.h"
 #include "vela/error.h"
 
@@ -106,7 +107,8 @@ Variant default_variant(Codec codec) {
   return Variant::slerp180_sincos;
 }
 
-uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& header) {
+uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& header,
+                            std::span<const uint8_t> payload) {
   if (header.kind != TrackKind::animated || header.num_keys == 0) return 0;
   const uint64_t keys = header.num_keys;
   if (!rotation) return keys * header.key_bits;
@@ -114,7 +116,7 @@ uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& heade
     case Codec::velocity:
       return (keys - 1) * header.key_bits;
     case Codec::velocity_chained:
-      return (keys - 1) * header.key_bits + uint64_t(header.num_anchors) * (2u + 3u * header.bits[0]);
+      return codec::velocity_chained_track_bits(header, payload);
     case Codec::expmap:
     case Codec::keyframe:
       return keys * header.key_bits;

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "codec/track_view.h"
@@ -15,8 +16,10 @@
 namespace vela::codec {
 
 // Field widths of a rotation key, per codec (TrackHeader::bits):
-//  velocity, velocity_chained: [0] smallest-three bits per component of a stored pose,
+//  velocity:                   [0] smallest-three bits per component of a stored pose,
 //                              [1] octahedral bits per axis component, [2] angle bits
+//  velocity_chained:           [0] smallest-three bits of an anchor pose, [1] velocity grid
+//                              step 2^−bits[1] rad; the encoder sets [2] (anchor offsets)
 //  expmap:                     [0..2] bits of each rotation-vector component
 //  keyframe:                   [0] smallest-three bits per component
 // Translations and scales:     [0..2] bits of each component.
@@ -30,6 +33,10 @@ struct RotationTrackInput {
   FieldBits bits;
   uint32_t anchor_keys = 16;    // velocity_chained: a stored pose at least every N keys
   double anchor_frames = 30.0;  // … and every this many frames
+  // velocity_chained: per block of kChainedBlockKeys keys, how many times its grid
+  // is coarser than 2^−bits[1] (doubling each time, at most kMaxBlockCoarsening);
+  // missing blocks use the track's grid.
+  std::span<const uint8_t> block_coarsening;
 };
 
 // Limits of each field (quantize.h), used by the bit search.
@@ -53,6 +60,15 @@ EncodedTrack encode_bind_track();
 RotationSegment decode_velocity_key(const TrackView& view, uint32_t key);
 RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
                                             const RotationSegment* previous);
+// velocity_chained: keys per block of velocities (velocity_chained_codec.cpp).
+inline constexpr uint32_t kChainedBlockKeys = 16;
+inline constexpr uint8_t kMaxBlockCoarsening = 3;
+// The bits of a velocity_chained rotation track (its blocks' widths are in `payload`
+// from header.bit_offset), or kInvalidTrackBits if they do not fit in it.
+uint64_t velocity_chained_track_bits(const TrackHeader& header, std::span<const uint8_t> payload);
+// What is wrong with a velocity_chained rotation track's anchors and velocities
+// ("" if nothing): the loader's check of what the layout alone cannot show.
+std::string velocity_chained_problem(const TrackView& view);
 RotationSegment decode_expmap_key(const TrackView& view, uint32_t key);
 RotationSegment decode_keyframe_key(const TrackView& view, uint32_t key);
 

@@ -44,6 +44,8 @@ CompressResult compress(const RawClip& source, const CompressSettings& settings)
   const double target = kSafety * settings.error;
   compressor.insert_keys(kKeyFraction * target);
   compressor.allocate_bits(target);
+  compressor.coarsen_blocks(target);
+  compressor.allocate_bits(target);
   compressor.insert_keys(target);
 
   CompressResult result;

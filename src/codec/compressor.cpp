@@ -43,8 +43,9 @@ FieldBits Compressor::initial_bits(TrackType type) const {
   if (type != TrackType::rotation) return {{22, 22, 22}};
   switch (settings_.codec) {
     case Codec::velocity:
-    case Codec::velocity_chained:
       return {{19, 20, 20}};
+    case Codec::velocity_chained:
+      return {{19, 20, 0}};  // anchor pose bits, velocity grid 2^−20 rad
     case Codec::expmap:
       return {{22, 22, 22}};
     case Codec::keyframe:
@@ -126,6 +127,7 @@ void Compressor::update(TrackType type, uint32_t joint) {
         in.bits = p.bits;
         in.anchor_keys = settings_.anchor_keys;
         in.anchor_frames = settings_.anchor_seconds * source_.sample_rate;
+        in.block_coarsening = p.block_coarsening;
         p.encoded = encode_rotation_track(settings_.codec, in);
       } else {
         VectorTrackInput in;
@@ -168,7 +170,7 @@ uint64_t Compressor::estimated_bits() const {
     for (const TrackPlan& p : plans_[t]) {
       bits += 32 + 32 * uint64_t(p.encoded.params.size());
       if (p.kind != TrackKind::animated) continue;
-      bits += track_payload_bits(settings_.codec, t == 0, p.encoded.header) + frame_bits(p.frames);
+      bits += p.encoded.bits.bit_size() + frame_bits(p.frames);
     }
   }
   return bits;
@@ -198,7 +200,8 @@ CompressedClip Compressor::assemble() const {
         clip.anchor_keys.insert(clip.anchor_keys.end(), p.encoded.anchors.begin(), p.encoded.anchors.end());
       }
       clip.params.insert(clip.params.end(), p.encoded.params.begin(), p.encoded.params.end());
-      const uint64_t bits = track_payload_bits(settings_.codec, t == 0, h);
+      const uint64_t bits =
+          track_payload_bits(settings_.codec, t == 0, p.encoded.header, p.encoded.const_bytes());
       if (bits != p.encoded.bits.bit_size())
         throw Error(clip.name + ": internal error: a track's layout (" + std::to_string(bits) +
                     " bits) disagrees with its encoding (" + std::to_string(p.encoded.bits.bit_size()) +

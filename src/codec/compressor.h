@@ -21,6 +21,7 @@ struct TrackPlan {
   Quatd constant_rotation;       // constant rotation value
   Vec3d constant_vector;         // constant translation / scale value
   bool exhausted = false;        // keys at every sample and the widest fields: nothing left to refine
+  std::vector<uint8_t> block_coarsening;  // velocity_chained: per block of keys (empty: none)
   EncodedTrack encoded;
 };
 
@@ -46,6 +47,8 @@ class Compressor {
   void insert_keys(double target);
   // Narrows fields while the clip stays within target.
   void allocate_bits(double target);
+  // velocity_chained: coarsens each block's velocity grid while the clip stays within target.
+  void coarsen_blocks(double target);
 
   // Estimated stored size in bits (payload, params, key frames as gaps).
   uint64_t estimated_bits() const;
@@ -58,6 +61,8 @@ class Compressor {
 
  private:
   double lever(uint32_t ancestor, uint32_t joint, uint32_t sample) const;
+  void coarsen_each_block(double target);       // a trial per block
+  void coarsen_blocks_together(double target);  // a trial per track and level
 
   const RawClip& source_;
   CompressSettings settings_;

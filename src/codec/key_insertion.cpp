@@ -128,6 +128,7 @@ void Compressor::insert_keys(double target) {
         }
         p.frames.insert(p.frames.end(), added.begin(), added.end());
         std::sort(p.frames.begin(), p.frames.end());
+        p.block_coarsening.clear();  // blocks of keys have moved, and the error is too large
         update(TrackType(t), a);
       }
     }

@@ -9,8 +9,9 @@ namespace vela::codec {
 FieldBits min_rotation_bits(Codec codec) {
   switch (codec) {
     case Codec::velocity:
-    case Codec::velocity_chained:
       return {{4, 4, 1}};
+    case Codec::velocity_chained:
+      return {{4, 4, 0}};  // [2] is the encoder's (anchor offsets), not searched
     case Codec::expmap:
       return {{1, 1, 1}};
     case Codec::keyframe:
@@ -22,8 +23,9 @@ FieldBits min_rotation_bits(Codec codec) {
 FieldBits max_rotation_bits(Codec codec) {
   switch (codec) {
     case Codec::velocity:
-    case Codec::velocity_chained:
       return {{20, 24, 28}};
+    case Codec::velocity_chained:
+      return {{20, 26, 0}};  // grid down to 2^−26 rad keeps |N| < 2^29
     case Codec::expmap:
       return {{28, 28, 28}};
     case Codec::keyframe:

@@ -24,7 +24,7 @@ uint32_t expected_key_bits(Codec codec, bool rotation, const TrackHeader& h) {
     case Codec::velocity:
       return (2 + 3 * b0) + (2 * b1 + b2);  // pose + axis + angle
     case Codec::velocity_chained:
-      return 2 * b1 + b2;  // axis + angle (poses at anchors)
+      return 0;  // blocks of velocities say their own widths
     case Codec::expmap:
       return b0 + b1 + b2;
     case Codec::keyframe:
@@ -37,8 +37,9 @@ uint32_t expected_params(Codec codec, bool rotation) {
   if (!rotation) return 6;  // per component: range min, extent
   switch (codec) {
     case Codec::velocity:
-    case Codec::velocity_chained:
       return 1;  // angle range
+    case Codec::velocity_chained:
+      return 0;
     case Codec::expmap:
       return 6;
     case Codec::keyframe:
@@ -61,9 +62,10 @@ std::string track_rule_problem(Codec codec, uint32_t type, const TrackHeader& h)
       return "a constant track has no key bits";
     return "";
   }
-  const std::string widths =
-      rotation ? widths_problem(h, codec::min_rotation_bits(codec), codec::max_rotation_bits(codec))
-               : widths_problem(h, codec::min_vector_bits(), codec::max_vector_bits());
+  codec::FieldBits lo = rotation ? codec::min_rotation_bits(codec) : codec::min_vector_bits();
+  codec::FieldBits hi = rotation ? codec::max_rotation_bits(codec) : codec::max_vector_bits();
+  if (rotation && codec == Codec::velocity_chained) hi.b[2] = 32;  // anchor block offsets, set by the encoder
+  const std::string widths = widths_problem(h, lo, hi);
   if (!widths.empty()) return widths;
   if (h.key_bits != expected_key_bits(codec, rotation, h))
     return "keys of " + std::to_string(h.key_bits) + " bits, but its field widths make " +

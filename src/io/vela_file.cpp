@@ -70,7 +70,10 @@ std::string plan_layout(const CompressedClip& clip, bool kind_major, std::vector
   for (uint64_t i = 0; i < plans.size(); ++i) {
     const fmt::TrackSlot slot = fmt::track_slot(kind_major, i, joints);
     const TrackHeader& h = fmt::tracks_of(clip, slot.kind)[slot.joint];
-    const fmt::TrackCounts counts = fmt::track_counts(clip.codec, slot.kind, h);
+    const fmt::TrackCounts counts = fmt::track_counts(clip.codec, slot.kind, h, clip.payload);
+    if (counts.bits == kInvalidTrackBits)
+      return track_label(clip, slot) + ": its velocity blocks at payload bit " +
+             std::to_string(h.bit_offset) + " do not fit in the payload";
     TrackPlan& plan = plans[i];
     if (!starts_match(h, fmt::expected_starts(run, counts, false, 0))) {
       if (!starts_match(h, fmt::expected_starts(run, counts, true, 0)))

@@ -106,17 +106,23 @@ inline const char* track_kind_name(uint32_t kind) {
 }
 
 // How much of each shared array a track uses. Only animated tracks have key
-// frames (a constant's one "key" is its params); payload bits follow the codecs'
-// formula, vela::track_payload_bits.
+// frames (a constant's one "key" is its params); payload bits come from the
+// codecs' function, vela::track_payload_bits, which for a velocity-chained
+// rotation reads the block widths in `payload` at h.bit_offset.
 struct TrackCounts {
   uint64_t keys = 0, params = 0, anchors = 0, bits = 0;
 };
-inline TrackCounts track_counts(Codec codec, uint32_t kind, const TrackHeader& h) {
+// Whether a track's payload size is read from the payload (so its start must be known first).
+inline bool bits_from_payload(Codec codec, uint32_t kind, const TrackHeader& h) {
+  return codec == Codec::velocity_chained && kind == 0 && h.kind == TrackKind::animated;
+}
+inline TrackCounts track_counts(Codec codec, uint32_t kind, const TrackHeader& h,
+                                std::span<const uint8_t> payload) {
   TrackCounts c;
   c.keys = h.kind == TrackKind::animated ? h.num_keys : 0;
   c.params = h.num_params;
   c.anchors = h.num_anchors;
-  c.bits = track_payload_bits(codec, kind == 0, h);
+  c.bits = track_payload_bits(codec, kind == 0, h, payload);
   return c;
 }
 

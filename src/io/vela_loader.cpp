@@ -10,6 +10,7 @@
 #include <string_view>
 #include <unordered_map>
 
+#include "codec/codecs.h"
 #include "io/byte_reader.h"
 #include "io/crc32.h"
 #include "io/track_rules.h"
@@ -50,6 +51,7 @@ class Loader {
     read_anchors();
     read_params();
     read_payload();
+    check_chained_velocities();
     clip_.skeleton.validate(source_);  // a second net: every per-joint rule was checked above
     return std::move(clip_);
   }
@@ -67,6 +69,11 @@ class Loader {
                       std::string(fmt::section_name(id)) + " section");
   }
   uint64_t section_size(fmt::Section id) const { return sections_[uint32_t(id) - 1].size; }
+  // The payload section (its size was checked against the header with the section table).
+  std::span<const uint8_t> payload_bytes() const {
+    const SectionSpan& s = sections_[uint32_t(fmt::Section::payload) - 1];
+    return file_.subspan(size_t(s.offset), size_t(totals_.payload_bytes));
+  }
   std::string track_label(fmt::TrackSlot slot) const {
     return "joint " + std::to_string(slot.joint) + " '" + clip_.skeleton.names[slot.joint] + "' " +
            fmt::track_kind_name(slot.kind) + " track";
@@ -87,6 +94,8 @@ class Loader {
   void read_anchors();
   void read_params();
   void read_payload();
+  // velocity_chained: anchors at block starts pointing at their blocks, velocities within a half turn.
+  void check_chained_velocities() const;
 
   std::span<const uint8_t> file_;
   const std::string& source_;
@@ -326,7 +335,9 @@ uint8_t Loader::read_track(ByteReader& in, fmt::TrackSlot slot, fmt::RunningLayo
       h.num_keys = uint32_t(in.varint("key count", clip_.num_samples));
       if (h.num_keys < 2) bad("an animated track has at least 2 keys, not " + std::to_string(h.num_keys));
       // Keys of 0 bits carry nothing: 2 suffice (this also bounds the key frames by the payload).
-      if (h.key_bits == 0 && h.num_keys > 2) bad(std::to_string(h.num_keys) + " keys of 0 bits");
+      // (velocity-chained rotations have no fixed key size: each block of keys has a header.)
+      if (h.key_bits == 0 && h.num_keys > 2 && !fmt::bits_from_payload(clip_.codec, slot.kind, h))
+        bad(std::to_string(h.num_keys) + " keys of 0 bits");
       gap_bits = in.u8("frame gap width");
       if (gap_bits > fmt::kMaxFrameGapBits)
         bad("frame gaps of " + std::to_string(gap_bits) + " bits exceed " +
@@ -344,7 +355,15 @@ uint8_t Loader::read_track(ByteReader& in, fmt::TrackSlot slot, fmt::RunningLayo
                       : "only animated rotation tracks of the velocity-chained codec have anchors");
   if (needs_anchors) h.num_anchors = uint32_t(in.varint("anchor count", h.num_keys - 1));
   if (needs_anchors && h.num_anchors == 0) bad("a velocity-chained rotation track has no anchors");
-  const fmt::TrackCounts counts = fmt::track_counts(clip_.codec, slot.kind, h);
+  const std::span<const uint8_t> payload = payload_bytes();
+  // A velocity-chained rotation's size is read from its blocks, once its start is known.
+  const bool sized_by_payload = fmt::bits_from_payload(clip_.codec, slot.kind, h);
+  fmt::TrackCounts counts;
+  if (sized_by_payload) {
+    counts = {h.num_keys, h.num_params, h.num_anchors, 1};  // bits: not empty (it has anchors)
+  } else {
+    counts = fmt::track_counts(clip_.codec, slot.kind, h, payload);
+  }
   const uint64_t payload_bits = totals_.payload_bytes * 8;
   uint64_t bit_gap = 0;
   if (flags & fmt::kTrackBitDelta) {
@@ -356,6 +375,14 @@ uint8_t Loader::read_track(ByteReader& in, fmt::TrackSlot slot, fmt::RunningLayo
   if (starts.keys + counts.keys > totals_.keys || starts.params + counts.params > totals_.params ||
       starts.anchors + counts.anchors > totals_.anchors)
     bad("more key frames, params or anchors than the header declares");
+  if (sized_by_payload && starts.bits <= payload_bits) {
+    TrackHeader placed = h;
+    placed.bit_offset = starts.bits;
+    counts.bits = track_payload_bits(clip_.codec, true, placed, payload);
+    if (counts.bits == kInvalidTrackBits)
+      bad("its velocity blocks at payload bit " + std::to_string(starts.bits) +
+          " pass the end of the payload (" + std::to_string(payload_bits) + " bits)");
+  }
   if (starts.bits > payload_bits || counts.bits > payload_bits - starts.bits)
     bad(std::to_string(counts.bits) + " bits of keys at payload bit " + std::to_string(starts.bits) +
         " pass the end of the payload (" + std::to_string(payload_bits) + " bits)");
@@ -494,6 +521,18 @@ void Loader::read_payload() {
   ByteReader in = section(fmt::Section::payload);
   const auto bytes = in.bytes(totals_.payload_bytes, "payload");
   clip_.payload.assign(bytes.begin(), bytes.end());
+}
+
+void Loader::check_chained_velocities() const {
+  if (clip_.codec != Codec::velocity_chained) return;
+  for (uint32_t j = 0; j < clip_.num_joints(); ++j) {
+    if (clip_.rotations[j].kind != TrackKind::animated) continue;
+    const std::string problem =
+        codec::velocity_chained_problem(codec::track_view(clip_, codec::TrackType::rotation, j));
+    if (!problem.empty())
+      fail_at(sections_[uint32_t(fmt::Section::payload) - 1].offset + clip_.rotations[j].bit_offset / 8,
+              "payload section: " + track_label({j, 0}) + ": " + problem);
+  }
 }
 
 }  // namespace
