@@ -42,6 +42,10 @@ std::vector<uint32_t> every_nth(uint32_t samples, uint32_t n) {
 
 bool same_bits(Quatd a, Quatd b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+uint64_t velocity_chained_bits(const codec::EncodedTrack& track) {
+  return track_payload_bits(Codec::velocity_chained, true, track.header, track.const_bytes());
+}
+
 codec::RotationTrackInput input_for(const std::vector<Quatd>& q, const std::vector<uint32_t>& frames,
                                     codec::FieldBits bits) {
   codec::RotationTrackInput in;
@@ -71,6 +75,54 @@ TEST(CodecTracks, ChainedDecodeIsTheEncodersChainBitForBit) {
     EXPECT_TRUE(same_bits(chained.q, encoder_poses[k])) << "key " << k;
     EXPECT_EQ(seeked.speed, chained.speed);
     previous = chained;
+  }
+}
+
+// Blocks on grids of different coarseness: every key, whether reached by a seek
+// from its anchor or from the key before (across block and grid changes), is the
+// encoder's pose bit for bit, and each key's error is bounded by its own block's grid.
+TEST(CodecTracks, ChainedBlocksOnCoarserGridsDecodeLikeTheEncoder) {
+  const uint32_t samples = 300;
+  const std::vector<Quatd> q = wavy_track(samples, 5);
+  const std::vector<uint32_t> frames = every_nth(samples, 1);
+  codec::RotationTrackInput in = input_for(q, frames, {{18, 14, 0}});
+  in.anchor_keys = 64;
+  const std::vector<uint8_t> coarsening = {0, 3, 1, 2, 2, 0, 3, 3, 1, 0, 2, 1, 3, 0, 1, 2, 3, 0, 0};
+  in.block_coarsening = coarsening;
+  std::vector<Quatd> encoder_poses;
+  const codec::EncodedTrack track = codec::encode_rotation_track(Codec::velocity_chained, in, &encoder_poses);
+  ASSERT_EQ(track.bits.bit_size(), velocity_chained_bits(track));
+  const codec::TrackView view = track.view(samples, Codec::velocity_chained);
+  EXPECT_EQ(codec::velocity_chained_problem(view), "");
+  RotationSegment previous;
+  for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
+    const RotationSegment seeked = codec::decode_velocity_chained_key(view, k, nullptr);
+    const RotationSegment chained = codec::decode_velocity_chained_key(view, k, k > 0 ? &previous : nullptr);
+    ASSERT_TRUE(same_bits(seeked.q, encoder_poses[k])) << "key " << k;
+    ASSERT_TRUE(same_bits(chained.q, encoder_poses[k])) << "key " << k;
+    ASSERT_EQ(seeked.speed, chained.speed) << "key " << k;
+    // The pose the key's velocity reaches is the source within its grid's rounding.
+    const double step = std::ldexp(1.0, coarsening[k / codec::kChainedBlockKeys] - 14);
+    EXPECT_LE(angle_between(codec::chain_end(chained), q[frames[k + 1]]), std::sqrt(3.0) * step / 2 + 1e-12)
+        << "key " << k;
+    previous = chained;
+  }
+  // The same track on the track's own grid everywhere is larger.
+  in.block_coarsening = {};
+  EXPECT_GT(codec::encode_rotation_track(Codec::velocity_chained, in).bits.bit_size(), track.bits.bit_size());
+}
+
+// A half turn per key on a coarse grid: rounding must not push a velocity past π.
+TEST(CodecTracks, ChainedVelocitiesNeverPassAHalfTurn) {
+  std::vector<Quatd> q;
+  for (uint32_t s = 0; s < 40; ++s) q.push_back(quat_exp(Vec3d{0.6, 0.0, 0.8} * (kPi * 0.9999 * s)));
+  const std::vector<uint32_t> frames = every_nth(40, 1);
+  for (const uint8_t grid : {4, 5, 6, 10}) {
+    codec::RotationTrackInput in = input_for(q, frames, {{16, grid, 0}});
+    const std::vector<uint8_t> coarsening(3, 3);
+    in.block_coarsening = coarsening;
+    const codec::EncodedTrack track = codec::encode_rotation_track(Codec::velocity_chained, in);
+    EXPECT_EQ(codec::velocity_chained_problem(track.view(40, Codec::velocity_chained)), "") << int(grid);
   }
 }
 

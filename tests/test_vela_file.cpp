@@ -315,6 +315,9 @@ TEST(VelaFile, SerializeRejectsInconsistentClips) {
   c.rotations[0].bits[1] = 30;  // a velocity grid finer than 2^−26 rad
   rejects(c, "outside [4, 26]");
   c = chained_clip();
+  c.rotations[0].bits[1] = 4;  // the same velocity codes on a 16 times coarser grid
+  rejects(c, "more than half a turn");
+  c = chained_clip();
   c.rotations[0].key_bits = 31;  // velocity-chained keys have no fixed size
   rejects(c, "field widths make 0");
   c = chained_clip();
