@@ -216,6 +216,40 @@ TEST(CodecTracks, VectorTracksHandleZeroAndNegativeValues) {
   }
 }
 
+// velocity_chained translations: every key within its block's grid rounding of the
+// source (the displacements are refitted from the decoded value), every frame
+// between keys on the line between them, with sparse keys, blocks on coarser grids,
+// negative and zero values, and a value far from the origin.
+TEST(CodecTracks, ChainedVectorTracksReachTheSourceAtEveryKey) {
+  const uint32_t samples = 400;
+  std::vector<Vec3d> v(samples);
+  for (uint32_t s = 0; s < samples; ++s)
+    v[s] = {5000.0 + 30.0 * std::sin(s / 7.0), 0.0, -2.0 * s + 0.01 * double(s % 5)};
+  const std::vector<uint32_t> frames = every_nth(samples, 2);
+  codec::VectorTrackInput in;
+  in.samples = v;
+  in.frames = frames;
+  in.bits = {{0, 20, 0}};  // 2^−12 units
+  in.anchor_keys = 48;
+  const std::vector<uint8_t> coarsening = {0, 1, 3, 2, 0, 3, 1, 1, 2, 0, 3, 2, 1};
+  in.block_coarsening = coarsening;
+  const codec::EncodedTrack track = codec::encode_chained_vector_track(in);
+  ASSERT_EQ(track.bits.bit_size(),
+            track_payload_bits(Codec::velocity_chained, false, track.header, track.const_bytes()));
+  ASSERT_GT(track.anchors.size(), 3u);
+  const codec::TrackView view = track.view(samples, Codec::velocity_chained);
+  EXPECT_EQ(codec::chained_vector_problem(view), "");
+  for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
+    const VectorSegment s = codec::decode_vector(view, frames[k], {9, 9, 9});
+    ASSERT_EQ(s.frame0, frames[k]);
+    const double step = std::ldexp(1.0, coarsening[std::min<size_t>(k / 16, coarsening.size() - 1)] - 12);
+    const Vec3d end = evaluate_vector(s, double(s.frame1 - s.frame0));
+    EXPECT_LE(distance(end, v[frames[k + 1]]), std::sqrt(3.0) * step / 2 * (1 + 1e-9)) << "key " << k;
+    const Vec3d middle = evaluate_vector(s, 0.5 * double(s.frame1 - s.frame0));
+    EXPECT_LT(distance(middle, (s.value + end) * 0.5), 1e-9) << "key " << k;
+  }
+}
+
 TEST(CodecTracks, ConstantAndBindSegmentsAreComplete) {
   const Quatd q = normalize(Quatd(0.1, 0.2, 0.3, 0.9));
   const codec::EncodedTrack track = codec::encode_constant_rotation(q);

@@ -65,6 +65,18 @@ std::shared_ptr<const codec::EncodedTrack> chained_keys(const std::vector<uint32
   return std::make_shared<const codec::EncodedTrack>(codec::encode_velocity_chained_track(in, nullptr));
 }
 
+// A velocity_chained translation or scale track over `frames` of a 16-sample clip.
+std::shared_ptr<const codec::EncodedTrack> chained_vector_keys(const std::vector<uint32_t>& frames,
+                                                               uint8_t grid_bits) {
+  std::vector<Vec3d> samples;
+  for (uint32_t s = 0; s < 16; ++s) samples.push_back({1.5 * s, -2.0 + std::sin(0.3 * s), 0.25});
+  codec::VectorTrackInput in;
+  in.samples = samples;
+  in.frames = frames;
+  in.bits = {{0, grid_bits, 0}};
+  return std::make_shared<const codec::EncodedTrack>(codec::encode_chained_vector_track(in));
+}
+
 // Lays tracks out like the compressor does (running offsets), in joint-major or
 // kind-major order, with random params and payload.
 CompressedClip assemble(CompressedClip clip, const std::vector<std::array<TrackSpec, 3>>& joints,
@@ -138,13 +150,15 @@ CompressedClip chained_clip() {
   std::vector<std::array<TrackSpec, 3>> j(3);
   j[0][0] = {TrackKind::animated, {0, 3, 4, 9, 15}, {0}, 0, {}, 0, 0, {}};
   j[0][0].encoded = chained_keys(j[0][0].frames, 8, 10);
-  j[0][1] = {TrackKind::animated, {0, 7, 15}, {}, 6, {5, 6, 7, 0}, 18, 5, {}};
+  j[0][1] = {TrackKind::animated, {0, 7, 15}, {0}, 0, {}, 0, 5, {}};
+  j[0][1].encoded = chained_vector_keys(j[0][1].frames, 20);
   j[1][0] = {TrackKind::constant, {}, {}, 4, {}, 0, 0, {}};
   j[1][1] = {TrackKind::constant, {}, {}, 3, {}, 0, 0, {}};
   j[2][0] = {TrackKind::animated, {0, 15}, {0}, 0, {}, 0, 0, {}};
   j[2][0].encoded = chained_keys(j[2][0].frames, 6, 7);
-  j[2][2] = {TrackKind::animated, {}, {}, 6, {1, 1, 1, 0}, 3, 0, {}};
+  j[2][2] = {TrackKind::animated, {}, {0}, 0, {}, 0, 0, {}};
   for (uint32_t f = 0; f < 16; ++f) j[2][2].frames.push_back(f);
+  j[2][2].encoded = chained_vector_keys(j[2][2].frames, 12);
   return assemble(skeleton_of_three(Codec::velocity_chained, Variant::slerp180_poly7), j, false, false, 7);
 }
 

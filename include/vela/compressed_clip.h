@@ -91,12 +91,13 @@ Variant default_variant(Codec codec);
 // codecs, the file and the loader share). Layout of animated tracks, per codec:
 //  velocity:         (num_keys − 1) records of key_bits: pose, axis, angle (the
 //                    last key only ends the last segment, nothing is stored for it)
-//  velocity_chained: num_anchors full poses (smallest three) with their block
-//                    offsets, then blocks of 16 velocities whose widths each
-//                    block's header gives (src/codec/velocity_chained_codec.cpp);
-//                    the size is read from `payload`, so the track must lie in it
+//  velocity_chained: num_anchors full values (poses, positions) with their block
+//                    offsets, then blocks of 16 velocities or displacements whose
+//                    widths each block's header gives (src/codec/grid_blocks.h),
+//                    translations and scales too; the size is read from
+//                    `payload`, so the track must lie in it
 //  expmap, keyframe: num_keys records of key_bits
-//  translations and scales: num_keys records of key_bits
+//  translations and scales of the other codecs: num_keys records of key_bits
 // Constant and bind tracks store nothing in the payload (constants are params).
 // Returns kInvalidTrackBits if a velocity_chained track's blocks do not fit.
 inline constexpr uint64_t kInvalidTrackBits = ~uint64_t(0);

@@ -87,8 +87,10 @@ void Compressor::coarsen_blocks_together(double target) {
   // Each round tries one more doubling on every block that took the last one, a
   // track at a time: all its blocks at once, then back where a block's frames fail.
   for (uint8_t level = 1; level <= kMaxBlockCoarsening; ++level) {
-    for (uint32_t j = 0; j < num_joints(); ++j) {
-      TrackPlan& p = plan(TrackType::rotation, j);
+    for (uint32_t t = 0; t < 3 * num_joints(); ++t) {
+      const TrackType type = TrackType(t / num_joints());
+      const uint32_t j = t % num_joints();
+      TrackPlan& p = plan(type, j);
       if (p.kind != TrackKind::animated) continue;
       std::vector<uint32_t> trial;
       for (uint32_t b = 0; b < p.block_coarsening.size(); ++b)
@@ -96,7 +98,7 @@ void Compressor::coarsen_blocks_together(double target) {
       if (trial.empty()) continue;
       const std::vector<uint8_t> before = p.block_coarsening;
       for (const uint32_t b : trial) p.block_coarsening[b] = level;
-      update(TrackType::rotation, j);
+      update(type, j);
       poses_.refresh();
       if (poses_.max_error() <= target) continue;
       for (uint32_t s = 0; s < source_.num_samples; ++s) {
@@ -105,11 +107,11 @@ void Compressor::coarsen_blocks_together(double target) {
       }
       for (const uint32_t b : trial)
         if (!within(p, b)) p.block_coarsening[b] = uint8_t(level - 1);
-      update(TrackType::rotation, j);
+      update(type, j);
       poses_.refresh();
       if (poses_.max_error() <= target) continue;
       p.block_coarsening = before;  // the blocks were not independent after all
-      update(TrackType::rotation, j);
+      update(type, j);
       poses_.refresh();
     }
   }
@@ -117,31 +119,33 @@ void Compressor::coarsen_blocks_together(double target) {
 
 void Compressor::coarsen_each_block(double target) {
   struct Block {
+    TrackType type;
     uint32_t joint;
     uint32_t index;
   };
   std::vector<Block> open;
-  for (uint32_t j = 0; j < num_joints(); ++j)
-    for (uint32_t b = 0; b < plan(TrackType::rotation, j).block_coarsening.size(); ++b)
-      open.push_back({j, b});
+  for (size_t t = 0; t < 3; ++t)
+    for (uint32_t j = 0; j < num_joints(); ++j)
+      for (uint32_t b = 0; b < plan(TrackType(t), j).block_coarsening.size(); ++b)
+        open.push_back({TrackType(t), j, b});
   // Round robin over every block of every track, one doubling at a time (kept if
   // the clip stays within target and the track got smaller).
   while (!open.empty()) {
     std::vector<Block> next;
     for (const Block& block : open) {
-      TrackPlan& p = plan(TrackType::rotation, block.joint);
+      TrackPlan& p = plan(block.type, block.joint);
       uint8_t& coarsening = p.block_coarsening[block.index];
       if (coarsening >= kMaxBlockCoarsening) continue;
       const uint64_t bits_before = p.encoded.bits.bit_size();
       ++coarsening;
-      update(TrackType::rotation, block.joint);
+      update(block.type, block.joint);
       poses_.refresh();
       if (poses_.max_error() <= target && p.encoded.bits.bit_size() < bits_before) {
         next.push_back(block);
         continue;
       }
       --coarsening;
-      update(TrackType::rotation, block.joint);
+      update(block.type, block.joint);
       poses_.refresh();
     }
     open = std::move(next);
@@ -153,12 +157,13 @@ void Compressor::coarsen_blocks(double target) {
   poses_.refresh();
   if (poses_.max_error() > target) return;
   uint64_t blocks = 0;
-  for (uint32_t j = 0; j < num_joints(); ++j) {
-    TrackPlan& p = plan(TrackType::rotation, j);
-    if (p.kind != TrackKind::animated) continue;
-    p.block_coarsening.assign((p.frames.size() - 1 + kChainedBlockKeys - 1) / kChainedBlockKeys, 0);
-    blocks += p.block_coarsening.size();
-  }
+  for (size_t t = 0; t < 3; ++t)
+    for (uint32_t j = 0; j < num_joints(); ++j) {
+      TrackPlan& p = plan(TrackType(t), j);
+      if (p.kind != TrackKind::animated) continue;
+      p.block_coarsening.assign((p.frames.size() - 1 + kChainedBlockKeys - 1) / kChainedBlockKeys, 0);
+      blocks += p.block_coarsening.size();
+    }
   // A trial per block re-measures the whole clip: the best search, affordable up to
   // clips of a few minutes; longer ones try a track's blocks together.
   const double work = double(blocks) * double(source_.num_samples) * double(num_joints());

@@ -111,12 +111,14 @@ uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& heade
                             std::span<const uint8_t> payload) {
   if (header.kind != TrackKind::animated || header.num_keys == 0) return 0;
   const uint64_t keys = header.num_keys;
-  if (!rotation) return keys * header.key_bits;
+  if (!rotation)
+    return codec == Codec::velocity_chained ? codec::velocity_chained_track_bits(header, payload, false)
+                                            : keys * header.key_bits;
   switch (codec) {
     case Codec::velocity:
       return (keys - 1) * header.key_bits;
     case Codec::velocity_chained:
-      return codec::velocity_chained_track_bits(header, payload);
+      return codec::velocity_chained_track_bits(header, payload, true);
     case Codec::expmap:
     case Codec::keyframe:
       return keys * header.key_bits;

@@ -42,8 +42,8 @@ struct RotationTrackInput {
 // Limits of each field (quantize.h), used by the bit search.
 FieldBits min_rotation_bits(Codec codec);
 FieldBits max_rotation_bits(Codec codec);
-FieldBits min_vector_bits();
-FieldBits max_vector_bits();
+FieldBits min_vector_bits(Codec codec);
+FieldBits max_vector_bits(Codec codec);
 
 // Encodes an animated rotation track. For velocity_chained, `chain_poses` (if not
 // null) receives the pose the encoder used at every key but the last, for tests.
@@ -63,11 +63,12 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
 // velocity_chained: keys per block of velocities (velocity_chained_codec.cpp).
 inline constexpr uint32_t kChainedBlockKeys = 16;
 inline constexpr uint8_t kMaxBlockCoarsening = 3;
-// The bits of a velocity_chained rotation track (its blocks' widths are in `payload`
-// from header.bit_offset), or kInvalidTrackBits if they do not fit in it.
-uint64_t velocity_chained_track_bits(const TrackHeader& header, std::span<const uint8_t> payload);
-// What is wrong with a velocity_chained rotation track's anchors and velocities
-// ("" if nothing): the loader's check of what the layout alone cannot show.
+// The bits of an animated velocity_chained track (its blocks' widths are in
+// `payload` from header.bit_offset), or kInvalidTrackBits if they do not fit in it.
+uint64_t velocity_chained_track_bits(const TrackHeader& header, std::span<const uint8_t> payload,
+                                     bool rotation);
+// What is wrong with an animated velocity_chained rotation track's anchors and
+// velocities ("" if nothing): the loader's check of what the layout cannot show.
 std::string velocity_chained_problem(const TrackView& view);
 RotationSegment decode_expmap_key(const TrackView& view, uint32_t key);
 RotationSegment decode_keyframe_key(const TrackView& view, uint32_t key);
@@ -80,8 +81,18 @@ struct VectorTrackInput {
   std::span<const Vec3d> samples;
   std::span<const uint32_t> frames;
   FieldBits bits;
+  // velocity_chained (chained_vector_codec.cpp): as RotationTrackInput.
+  uint32_t anchor_keys = 16;
+  double anchor_frames = 30.0;
+  std::span<const uint8_t> block_coarsening;
 };
+// Codecs other than velocity_chained: keys of range-reduced fixed point; bits[c] per component.
 EncodedTrack encode_vector_track(const VectorTrackInput& input);
+// velocity_chained: positions chained by displacements on a grid of 2^(8 − bits[1])
+// units, stored as grid_blocks.h describes (an anchor's value: its position).
+EncodedTrack encode_chained_vector_track(const VectorTrackInput& input);
+VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key);
+std::string chained_vector_problem(const TrackView& view);
 EncodedTrack encode_constant_vector(Vec3d v);  // 3 float params
 VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind);
 

@@ -40,7 +40,8 @@ double Compressor::lever(uint32_t ancestor, uint32_t joint, uint32_t sample) con
 }
 
 FieldBits Compressor::initial_bits(TrackType type) const {
-  if (type != TrackType::rotation) return {{22, 22, 22}};
+  if (type != TrackType::rotation)
+    return settings_.codec == Codec::velocity_chained ? FieldBits{{0, 24, 0}} : FieldBits{{22, 22, 22}};
   switch (settings_.codec) {
     case Codec::velocity:
       return {{19, 20, 20}};
@@ -55,11 +56,11 @@ FieldBits Compressor::initial_bits(TrackType type) const {
 }
 
 FieldBits Compressor::max_bits(TrackType type) const {
-  return type == TrackType::rotation ? max_rotation_bits(settings_.codec) : max_vector_bits();
+  return type == TrackType::rotation ? max_rotation_bits(settings_.codec) : max_vector_bits(settings_.codec);
 }
 
 FieldBits Compressor::min_bits(TrackType type) const {
-  return type == TrackType::rotation ? min_rotation_bits(settings_.codec) : min_vector_bits();
+  return type == TrackType::rotation ? min_rotation_bits(settings_.codec) : min_vector_bits(settings_.codec);
 }
 
 void Compressor::classify() {
@@ -108,9 +109,8 @@ void Compressor::classify() {
   }
 }
 
-void Compressor::update(TrackType type, uint32_t joint) {
+void Compressor::encode(TrackType type, uint32_t joint) {
   TrackPlan& p = plan(type, joint);
-  const Transformd& bind = source_.skeleton.bind_pose[joint];
   switch (p.kind) {
     case TrackKind::bind:
       p.encoded = encode_bind_track();
@@ -134,10 +134,26 @@ void Compressor::update(TrackType type, uint32_t joint) {
         in.samples = type == TrackType::translation ? source_.translations[joint] : source_.scales[joint];
         in.frames = p.frames;
         in.bits = p.bits;
-        p.encoded = encode_vector_track(in);
+        in.anchor_keys = settings_.anchor_keys;
+        in.anchor_frames = settings_.anchor_seconds * source_.sample_rate;
+        in.block_coarsening = p.block_coarsening;
+        p.encoded = settings_.codec == Codec::velocity_chained ? encode_chained_vector_track(in)
+                                                               : encode_vector_track(in);
       }
       break;
   }
+}
+
+void Compressor::update(TrackType type, uint32_t joint) {
+  try {
+    encode(type, joint);
+  } catch (const Error& e) {
+    static const char* const kNames[] = {"rotation", "translation", "scale"};
+    throw Error(source_.name + ": joint " + std::to_string(joint) + " '" + source_.skeleton.names[joint] +
+                "' " + kNames[size_t(type)] + " track: " + e.what());
+  }
+  const TrackPlan& p = plan(type, joint);
+  const Transformd& bind = source_.skeleton.bind_pose[joint];
   const TrackView view = p.encoded.view(source_.num_samples, settings_.codec);
   switch (type) {
     case TrackType::rotation:

@@ -61,6 +61,7 @@ class Compressor {
 
  private:
   double lever(uint32_t ancestor, uint32_t joint, uint32_t sample) const;
+  void encode(TrackType type, uint32_t joint);  // the plan's encoding (update decodes it)
   void coarsen_each_block(double target);       // a trial per block
   void coarsen_blocks_together(double target);  // a trial per track and level
 

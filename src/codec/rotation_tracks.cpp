@@ -34,8 +34,11 @@ FieldBits max_rotation_bits(Codec codec) {
   return {};
 }
 
-FieldBits min_vector_bits() { return {{0, 0, 0}}; }
-FieldBits max_vector_bits() { return {{30, 30, 30}}; }
+// velocity_chained: only [1] (the grid) is searched; the encoder sets [0] and [2].
+FieldBits min_vector_bits(Codec) { return {{0, 0, 0}}; }
+FieldBits max_vector_bits(Codec codec) {
+  return codec == Codec::velocity_chained ? FieldBits{{0, 32, 0}} : FieldBits{{30, 30, 30}};
+}
 
 EncodedTrack encode_rotation_track(Codec codec, const RotationTrackInput& input,
                                    std::vector<Quatd>* chain_poses) {

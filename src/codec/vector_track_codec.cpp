@@ -69,6 +69,7 @@ VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind) {
       break;
   }
   const uint32_t key = segment_key(view.frames, frame);
+  if (view.codec == Codec::velocity_chained) return decode_chained_vector_key(view, key);
   VectorSegment s;
   s.key = key;
   s.frame0 = view.frames[key];

@@ -19,7 +19,7 @@ std::string widths_problem(const TrackHeader& h, const codec::FieldBits& lo, con
 // Bits of one key, as each encoder computes TrackHeader::key_bits.
 uint32_t expected_key_bits(Codec codec, bool rotation, const TrackHeader& h) {
   const uint32_t b0 = h.bits[0], b1 = h.bits[1], b2 = h.bits[2];
-  if (!rotation) return b0 + b1 + b2;
+  if (!rotation) return codec == Codec::velocity_chained ? 0 : b0 + b1 + b2;
   switch (codec) {
     case Codec::velocity:
       return (2 + 3 * b0) + (2 * b1 + b2);  // pose + axis + angle
@@ -34,7 +34,7 @@ uint32_t expected_key_bits(Codec codec, bool rotation, const TrackHeader& h) {
 }
 
 uint32_t expected_params(Codec codec, bool rotation) {
-  if (!rotation) return 6;  // per component: range min, extent
+  if (!rotation) return codec == Codec::velocity_chained ? 0 : 6;  // per component: range min, extent
   switch (codec) {
     case Codec::velocity:
       return 1;  // angle range
@@ -62,9 +62,12 @@ std::string track_rule_problem(Codec codec, uint32_t type, const TrackHeader& h)
       return "a constant track has no key bits";
     return "";
   }
-  codec::FieldBits lo = rotation ? codec::min_rotation_bits(codec) : codec::min_vector_bits();
-  codec::FieldBits hi = rotation ? codec::max_rotation_bits(codec) : codec::max_vector_bits();
-  if (rotation && codec == Codec::velocity_chained) hi.b[2] = 32;  // anchor block offsets, set by the encoder
+  codec::FieldBits lo = rotation ? codec::min_rotation_bits(codec) : codec::min_vector_bits(codec);
+  codec::FieldBits hi = rotation ? codec::max_rotation_bits(codec) : codec::max_vector_bits(codec);
+  if (codec == Codec::velocity_chained) {  // fields set by the encoder: anchor values, block offsets
+    hi.b[2] = 32;
+    if (!rotation) hi.b[0] = 32;
+  }
   const std::string widths = widths_problem(h, lo, hi);
   if (!widths.empty()) return widths;
   if (h.key_bits != expected_key_bits(codec, rotation, h))

@@ -114,7 +114,8 @@ struct TrackCounts {
 };
 // Whether a track's payload size is read from the payload (so its start must be known first).
 inline bool bits_from_payload(Codec codec, uint32_t kind, const TrackHeader& h) {
-  return codec == Codec::velocity_chained && kind == 0 && h.kind == TrackKind::animated;
+  (void)kind;  // every animated track of the chained codec
+  return codec == Codec::velocity_chained && h.kind == TrackKind::animated;
 }
 inline TrackCounts track_counts(Codec codec, uint32_t kind, const TrackHeader& h,
                                 std::span<const uint8_t> payload) {

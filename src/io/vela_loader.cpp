@@ -347,14 +347,13 @@ uint8_t Loader::read_track(ByteReader& in, fmt::TrackSlot slot, fmt::RunningLayo
   }
   const std::string rule = io::track_rule_problem(clip_.codec, slot.kind, h);
   if (!rule.empty()) bad(rule);
-  // velocity_chained stores full poses at anchor keys of animated rotations, key 0 first.
-  const bool needs_anchors =
-      clip_.codec == Codec::velocity_chained && slot.kind == 0 && h.kind == TrackKind::animated;
+  // velocity_chained stores full values at anchor keys of animated tracks, key 0 first.
+  const bool needs_anchors = clip_.codec == Codec::velocity_chained && h.kind == TrackKind::animated;
   if (needs_anchors != bool(flags & fmt::kTrackHasAnchors))
-    bad(needs_anchors ? "a velocity-chained rotation track has no anchors"
-                      : "only animated rotation tracks of the velocity-chained codec have anchors");
+    bad(needs_anchors ? "an animated velocity-chained track has no anchors"
+                      : "only animated tracks of the velocity-chained codec have anchors");
   if (needs_anchors) h.num_anchors = uint32_t(in.varint("anchor count", h.num_keys - 1));
-  if (needs_anchors && h.num_anchors == 0) bad("a velocity-chained rotation track has no anchors");
+  if (needs_anchors && h.num_anchors == 0) bad("an animated velocity-chained track has no anchors");
   const std::span<const uint8_t> payload = payload_bytes();
   // A velocity-chained rotation's size is read from its blocks, once its start is known.
   const bool sized_by_payload = fmt::bits_from_payload(clip_.codec, slot.kind, h);
@@ -378,7 +377,7 @@ uint8_t Loader::read_track(ByteReader& in, fmt::TrackSlot slot, fmt::RunningLayo
   if (sized_by_payload && starts.bits <= payload_bits) {
     TrackHeader placed = h;
     placed.bit_offset = starts.bits;
-    counts.bits = track_payload_bits(clip_.codec, true, placed, payload);
+    counts.bits = track_payload_bits(clip_.codec, slot.kind == 0, placed, payload);
     if (counts.bits == kInvalidTrackBits)
       bad("its velocity blocks at payload bit " + std::to_string(starts.bits) +
           " pass the end of the payload (" + std::to_string(payload_bits) + " bits)");
@@ -525,13 +524,17 @@ void Loader::read_payload() {
 
 void Loader::check_chained_velocities() const {
   if (clip_.codec != Codec::velocity_chained) return;
-  for (uint32_t j = 0; j < clip_.num_joints(); ++j) {
-    if (clip_.rotations[j].kind != TrackKind::animated) continue;
-    const std::string problem =
-        codec::velocity_chained_problem(codec::track_view(clip_, codec::TrackType::rotation, j));
-    if (!problem.empty())
-      fail_at(sections_[uint32_t(fmt::Section::payload) - 1].offset + clip_.rotations[j].bit_offset / 8,
-              "payload section: " + track_label({j, 0}) + ": " + problem);
+  for (uint32_t kind = 0; kind < 3; ++kind) {
+    for (uint32_t j = 0; j < clip_.num_joints(); ++j) {
+      const TrackHeader& h = fmt::tracks_of(clip_, kind)[j];
+      if (h.kind != TrackKind::animated) continue;
+      const codec::TrackView view = codec::track_view(clip_, codec::TrackType(kind), j);
+      const std::string problem =
+          kind == 0 ? codec::velocity_chained_problem(view) : codec::chained_vector_problem(view);
+      if (!problem.empty())
+        fail_at(sections_[uint32_t(fmt::Section::payload) - 1].offset + h.bit_offset / 8,
+                "payload section: " + track_label({j, kind}) + ": " + problem);
+    }
   }
 }
 

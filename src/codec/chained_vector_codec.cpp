@@ -1,0 +1,156 @@
+// Translations and scales of the velocity-chained codec: a key's value is where the
+// previous segment's displacement ends, as a key's pose is for rotations. The
+// displacement of each segment is a point of a grid of step 2^(8 − bits[1]) units
+// (a block may use a coarser one), fitted from the decoded value to the source at
+// the next key, so rounding does not accumulate; the runtime lerps from a key's value
+// by its displacement. Displacements of captured motion change slowly, so most keys
+// cost a few bits (grid_blocks.h). An anchor stores its key's value on the grid, in
+// bits[0] bits per coordinate.
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <string>
+
+#include "codec/codecs.h"
+#include "codec/grid_blocks.h"
+#include "vela/error.h"
+
+namespace vela::codec {
+namespace {
+
+using grid::Vector;
+
+// Grid coordinates stay below 2^28 in magnitude, so changes fit the 31-bit widths.
+constexpr double kLargestCoordinate = double(1 << 28);
+
+double grid_step(int bits) { return std::ldexp(1.0, 8 - bits); }
+
+// The finest grid at most `bits` on which every value of the track fits.
+int fitting_grid(const VectorTrackInput& in, int bits) {
+  double largest = 0;
+  for (const uint32_t f : in.frames)
+    for (int c = 0; c < 3; ++c) largest = std::max(largest, std::fabs(in.samples[f][c]));
+  // Displacements are at most twice the largest value, and a coarser block's grid at most 8 times coarser.
+  while (bits > 0 && 2 * largest / grid_step(bits) >= kLargestCoordinate) --bits;
+  if (2 * largest / grid_step(bits) >= kLargestCoordinate)
+    throw Error("encode: vector values up to " + std::to_string(largest) + " are too large for the grid");
+  return bits;
+}
+
+int signed_bits(int64_t x) {
+  if (x == 0) return 0;
+  return std::bit_width(x < 0 ? uint64_t(-(x + 1)) : uint64_t(x)) + 1;
+}
+
+}  // namespace
+
+EncodedTrack encode_chained_vector_track(const VectorTrackInput& in) {
+  const size_t n = in.frames.size();
+  const int bits = fitting_grid(in, in.bits.b[1]);
+  const double step = grid_step(bits);
+  const std::vector<uint32_t> anchors = grid::choose_anchors(in.frames, in.anchor_keys, in.anchor_frames);
+  std::vector<Vector> anchor_values(anchors.size());
+  std::vector<Vector> displacements(n - 1);
+  Vec3d value;
+  size_t next_anchor = 0;
+  for (uint32_t k = 0; k + 1 < n; ++k) {
+    if (next_anchor < anchors.size() && anchors[next_anchor] == k) {
+      Vector& a = anchor_values[next_anchor++];
+      for (int c = 0; c < 3; ++c) {
+        a.n[c] = std::llround(in.samples[in.frames[k]][c] / step);
+        value[c] = double(a.n[c]) * step;
+      }
+    }
+    const double block =
+        grid::block_step(step, grid::coarsening_of(in.block_coarsening, k / kChainedBlockKeys));
+    for (int c = 0; c < 3; ++c) {
+      displacements[k].n[c] = std::llround((in.samples[in.frames[k + 1]][c] - value[c]) / block);
+      value[c] += double(displacements[k].n[c]) * block;
+    }
+  }
+  quant::BitWriter blocks;
+  const std::vector<uint64_t> starts =
+      grid::write_blocks(blocks, displacements, in.block_coarsening, anchors, step);
+  const int offset_bits = std::bit_width(starts.back());
+  int value_bits = 0;
+  for (const Vector& a : anchor_values)
+    for (int c = 0; c < 3; ++c) value_bits = std::max(value_bits, signed_bits(a.n[c]));
+
+  EncodedTrack track;
+  for (size_t i = 0; i < anchors.size(); ++i) {
+    for (int c = 0; c < 3; ++c)
+      if (value_bits > 0)
+        track.bits.write(uint64_t(anchor_values[i].n[c] + (int64_t(1) << (value_bits - 1))), value_bits);
+    if (offset_bits > 0) track.bits.write(starts[anchors[i] / kChainedBlockKeys], offset_bits);
+  }
+  grid::append(track.bits, blocks);
+  track.frames.assign(in.frames.begin(), in.frames.end());
+  track.anchors = anchors;
+  TrackHeader& h = track.header;
+  h.kind = TrackKind::animated;
+  h.bits[0] = uint8_t(value_bits);
+  h.bits[1] = uint8_t(bits);
+  h.bits[2] = uint8_t(offset_bits);
+  h.key_bits = 0;
+  h.num_keys = uint32_t(n);
+  h.num_params = 0;
+  h.num_anchors = uint32_t(anchors.size());
+  return track;
+}
+
+namespace {
+
+Vec3d read_anchor_value(const TrackView& view, const grid::Layout& l, size_t anchor_index) {
+  const quant::BitReader in = view.reader();
+  const int bits = view.header.bits[0];
+  Vec3d v;
+  for (int c = 0; c < 3; ++c) {
+    const int64_t n = bits == 0 ? 0
+                                : int64_t(in.read(l.anchor_at(anchor_index) + uint64_t(c * bits), bits)) -
+                                      (int64_t(1) << (bits - 1));
+    v[c] = double(n) * l.step;
+  }
+  return v;
+}
+
+Vec3d displacement(const Vector& g, double step) {
+  return {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
+}
+
+}  // namespace
+
+VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key) {
+  if (view.anchors.empty() || view.anchors[0] != 0)
+    throw Error("decode: a velocity_chained track must have an anchor at key 0");
+  const grid::Layout l = grid::vector_layout(view.header);
+  const auto it = std::upper_bound(view.anchors.begin(), view.anchors.end(), key) - 1;
+  const size_t anchor_index = size_t(it - view.anchors.begin());
+  if (*it % kChainedBlockKeys != 0)
+    throw Error("decode: velocity-chained track: anchor key " + std::to_string(*it) +
+                " does not start a block");
+  grid::Reader reader(view, l, anchor_index);
+  Vec3d value = read_anchor_value(view, l, anchor_index);
+  while (reader.key() < key) {
+    const Vector g = reader.next();
+    value = value + displacement(g, reader.step());
+  }
+  const Vector g = reader.next();
+  VectorSegment s;
+  s.key = key;
+  s.frame0 = view.frames[key];
+  s.frame1 = view.frames[key + 1];
+  s.value = value;
+  s.velocity = displacement(g, reader.step()) * (1.0 / double(s.frame1 - s.frame0));
+  return s;
+}
+
+std::string chained_vector_problem(const TrackView& view) {
+  return grid::check_track(view, grid::vector_layout(view.header), [](uint32_t key, const Vector& g, double) {
+    for (const int64_t n : g.n)
+      if (std::fabs(double(n)) >= 8 * kLargestCoordinate)
+        return "key " + std::to_string(key) + " moves by " + std::to_string(double(n)) + " grid steps";
+    return std::string();
+  });
+}
+
+}  // namespace vela::codec

@@ -1,0 +1,282 @@
+#include "codec/grid_blocks.h"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+#include "vela/error.h"
+
+namespace vela::codec::grid {
+namespace {
+
+constexpr int kWidthBits = 5;
+constexpr int kCoarseningBits = 2;
+// A header: the fresh flag, the coarsening, the change widths; a fresh block adds
+// the widths of its first value.
+constexpr int kHeaderBits = 1 + kCoarseningBits + 3 * kWidthBits;
+constexpr int kFreshHeaderBits = kHeaderBits + 3 * kWidthBits;
+
+uint64_t block_bits(const BlockWidths& w, uint32_t keys) {
+  return uint64_t(w.header_bits()) + uint64_t(w.first_bits()) +
+         uint64_t(keys - 1) * uint64_t(w.change_bits());
+}
+
+// The flag is read first: a short last block need not hold a fresh header's bits.
+BlockWidths read_widths(const quant::BitReader& in, uint64_t at) {
+  BlockWidths w;
+  w.fresh = in.read(at, 1) != 0;
+  w.coarsening = uint8_t(in.read(at + 1, kCoarseningBits));
+  const uint64_t packed = in.read(at + 1 + kCoarseningBits, (w.fresh ? 6 : 3) * kWidthBits);
+  for (int c = 0; c < 3; ++c) {
+    w.change[c] = uint8_t((packed >> (kWidthBits * c)) & 31);
+    if (w.fresh) w.first[c] = uint8_t((packed >> (kWidthBits * (3 + c))) & 31);
+  }
+  return w;
+}
+
+void write_widths(quant::BitWriter& out, const BlockWidths& w) {
+  out.write(w.fresh ? 1 : 0, 1);
+  out.write(w.coarsening, kCoarseningBits);
+  uint64_t packed = 0;
+  for (int c = 0; c < 3; ++c) {
+    packed |= uint64_t(w.change[c]) << (kWidthBits * c);
+    if (w.fresh) packed |= uint64_t(w.first[c]) << (kWidthBits * (3 + c));
+  }
+  out.write(packed, (w.fresh ? 6 : 3) * kWidthBits);
+}
+
+// Bits of the smallest two's-complement range [−2^(w−1), 2^(w−1)) holding x (0 for 0).
+uint8_t signed_width(int64_t x) {
+  if (x == 0) return 0;
+  const uint64_t magnitude = x < 0 ? uint64_t(-(x + 1)) : uint64_t(x);
+  return uint8_t(std::bit_width(magnitude) + 1);
+}
+
+void write_signed(quant::BitWriter& out, int64_t x, int width) {
+  if (width > 0) out.write(uint64_t(x + (int64_t(1) << (width - 1))), width);
+}
+
+int64_t read_signed(const quant::BitReader& in, uint64_t at, int width) {
+  if (width == 0) return 0;
+  return int64_t(in.read(at, width)) - (int64_t(1) << (width - 1));
+}
+
+// `g` moved from a grid of step `from` to one of step `to` (the nearest point; the
+// steps are powers of two apart, so this is exact arithmetic on every decoder).
+Vector regrid(Vector g, double from, double to) {
+  if (from == to) return g;
+  for (int64_t& n : g.n) n = std::llround(double(n) * from / to);
+  return g;
+}
+
+// The change of key k's value from the key before, on key k's grid (from zero for key 0).
+int64_t change_at(std::span<const Vector> values, std::span<const uint8_t> coarsening, double track_step,
+                  uint32_t k, int c) {
+  if (k == 0) return values[0].n[c];
+  const double from = block_step(track_step, coarsening_of(coarsening, (k - 1) / kChainedBlockKeys));
+  const double to = block_step(track_step, coarsening_of(coarsening, k / kChainedBlockKeys));
+  return values[k].n[c] - regrid(values[k - 1], from, to).n[c];
+}
+
+}  // namespace
+
+int BlockWidths::header_bits() const { return fresh ? kFreshHeaderBits : kHeaderBits; }
+
+double block_step(double track_step, int coarsening) { return std::ldexp(track_step, coarsening); }
+
+uint32_t Layout::keys_in_block(uint32_t block) const {
+  return std::min(kChainedBlockKeys, records - block * kChainedBlockKeys);
+}
+
+namespace {
+
+Layout layout_of(const TrackHeader& h, int anchor_value_bits, int step_exponent) {
+  Layout l;
+  l.records = h.num_keys > 0 ? h.num_keys - 1 : 0;
+  l.blocks = (l.records + kChainedBlockKeys - 1) / kChainedBlockKeys;
+  l.value_bits = anchor_value_bits;
+  l.offset_bits = h.bits[2];
+  l.step = std::ldexp(1.0, step_exponent);
+  l.anchors_at = h.bit_offset;
+  l.blocks_at = l.anchor_at(h.num_anchors);
+  return l;
+}
+
+}  // namespace
+
+Layout rotation_layout(const TrackHeader& h) { return layout_of(h, 2 + 3 * h.bits[0], -int(h.bits[1])); }
+Layout vector_layout(const TrackHeader& h) { return layout_of(h, 3 * h.bits[0], 8 - int(h.bits[1])); }
+
+std::vector<uint32_t> choose_anchors(std::span<const uint32_t> frames, uint32_t every_keys,
+                                     double every_frames) {
+  const uint32_t every =
+      std::max<uint32_t>(1, (every_keys + kChainedBlockKeys - 1) / kChainedBlockKeys) * kChainedBlockKeys;
+  std::vector<uint32_t> anchors = {0};
+  for (uint32_t k = kChainedBlockKeys; k + 1 < uint32_t(frames.size()); k += kChainedBlockKeys) {
+    const uint32_t last = anchors.back();
+    if (k - last >= every || double(frames[k] - frames[last]) >= every_frames) anchors.push_back(k);
+  }
+  return anchors;
+}
+
+uint8_t coarsening_of(std::span<const uint8_t> coarsening, uint32_t block) {
+  return block < coarsening.size() ? std::min(coarsening[block], kMaxBlockCoarsening) : 0;
+}
+
+std::vector<uint64_t> write_blocks(quant::BitWriter& out, std::span<const Vector> values,
+                                   std::span<const uint8_t> coarsening, std::span<const uint32_t> anchors,
+                                   double track_step) {
+  const uint32_t records = uint32_t(values.size());
+  const uint32_t blocks = (records + kChainedBlockKeys - 1) / kChainedBlockKeys;
+  std::vector<uint64_t> starts(blocks);
+  const uint64_t base = out.bit_size();
+  size_t next_anchor = 0;
+  for (uint32_t b = 0; b < blocks; ++b) {
+    const uint32_t first = b * kChainedBlockKeys;
+    const uint32_t end = std::min(records, first + kChainedBlockKeys);
+    BlockWidths w;
+    w.fresh = next_anchor < anchors.size() && anchors[next_anchor] == first;
+    next_anchor += w.fresh;
+    w.coarsening = coarsening_of(coarsening, b);
+    for (int c = 0; c < 3; ++c) {
+      if (w.fresh) w.first[c] = signed_width(values[first].n[c]);
+      for (uint32_t k = w.fresh ? first + 1 : first; k < end; ++k)
+        w.change[c] = std::max(w.change[c], signed_width(change_at(values, coarsening, track_step, k, c)));
+    }
+    starts[b] = out.bit_size() - base;
+    write_widths(out, w);
+    for (uint32_t k = first; k < end; ++k)
+      for (int c = 0; c < 3; ++c) {
+        const bool absolute = k == first && w.fresh;
+        write_signed(out, absolute ? values[k].n[c] : change_at(values, coarsening, track_step, k, c),
+                     w.width(k == first, c));
+      }
+  }
+  return starts;
+}
+
+uint64_t track_bits(const Layout& l, std::span<const uint8_t> payload) {
+  const uint64_t size = uint64_t(payload.size()) * 8;
+  if (l.blocks_at > size) return kInvalidTrackBits;
+  const quant::BitReader in(payload);
+  uint64_t at = l.blocks_at;
+  for (uint32_t b = 0; b < l.blocks; ++b) {
+    if (size - at < 1 || size - at < uint64_t(in.read(at, 1) ? kFreshHeaderBits : kHeaderBits))
+      return kInvalidTrackBits;
+    const uint64_t bits = block_bits(read_widths(in, at), l.keys_in_block(b));
+    if (bits > size - at) return kInvalidTrackBits;
+    at += bits;
+  }
+  return at - l.anchors_at;
+}
+
+void append(quant::BitWriter& out, const quant::BitWriter& bits) {
+  const quant::BitReader reader(bits.bytes());
+  for (uint64_t at = 0; at < bits.bit_size(); at += 32) {
+    const int chunk = int(std::min<uint64_t>(32, bits.bit_size() - at));
+    out.write(reader.read(at, chunk), chunk);
+  }
+}
+
+Reader::Reader(const TrackView& view, const Layout& layout, size_t anchor_index)
+    : in_(view.reader()), l_(layout) {
+  block_at_ = l_.blocks_at + in_.read(l_.anchor_at(anchor_index) + uint64_t(l_.value_bits), l_.offset_bits);
+  block_ = view.anchors[anchor_index] / kChainedBlockKeys;
+  key_ = block_ * kChainedBlockKeys;
+  start_block();
+  if (!widths_.fresh)
+    throw Error("decode: velocity-chained track: the block of anchor key " + std::to_string(key_) +
+                " does not start afresh");
+}
+
+Vector Reader::next() {
+  if (key_ == block_end()) enter_next_block();
+  const bool absolute = key_ == block_ * kChainedBlockKeys && widths_.fresh;
+  for (int c = 0; c < 3; ++c) {
+    const int width = widths_.width(absolute, c);
+    const int64_t value = read_signed(in_, at_, width);
+    current_.n[c] = absolute ? value : current_.n[c] + value;
+    at_ += uint64_t(width);
+  }
+  ++key_;
+  return current_;
+}
+
+void Reader::seek(uint32_t key, const double (&before)[3]) {
+  while (key - 1 >= block_end()) enter_next_block();
+  for (int c = 0; c < 3; ++c) current_.n[c] = std::llround(before[c] / step());
+  const uint32_t first = block_ * kChainedBlockKeys;
+  at_ = block_at_ + uint64_t(widths_.header_bits());
+  if (key > first) at_ += uint64_t(widths_.first_bits()) + uint64_t(key - first - 1) * widths_.change_bits();
+  key_ = key;
+}
+
+uint32_t Reader::block_end() const { return block_ * kChainedBlockKeys + l_.keys_in_block(block_); }
+
+void Reader::start_block() {
+  if (block_ >= l_.blocks)
+    throw Error("decode: velocity-chained track: key " + std::to_string(key_) + " has no block");
+  widths_ = read_widths(in_, block_at_);
+  at_ = block_at_ + uint64_t(widths_.header_bits());
+}
+
+// A block that does not start afresh continues from the last value, on its own grid.
+void Reader::enter_next_block() {
+  const double step_before = step();
+  block_at_ += block_bits(widths_, l_.keys_in_block(block_));
+  ++block_;
+  start_block();
+  if (!widths_.fresh) current_ = regrid(current_, step_before, step());
+}
+
+std::string check_track(const TrackView& view, const Layout& l,
+                        const std::function<std::string(uint32_t, const Vector&, double)>& visit) {
+  for (const uint32_t a : view.anchors)
+    if (a % kChainedBlockKeys != 0)
+      return "anchor key " + std::to_string(a) + " is not the start of a block of " +
+             std::to_string(kChainedBlockKeys) + " keys";
+  if (view.anchors.empty() || view.anchors[0] != 0) return "no anchor at key 0";
+  const quant::BitReader in = view.reader();
+  uint64_t block_at = l.blocks_at;
+  size_t anchor = 0;
+  Vector g;
+  double step_before = l.step;
+  for (uint32_t b = 0; b < l.blocks; ++b) {
+    const uint32_t first = b * kChainedBlockKeys;
+    const BlockWidths w = read_widths(in, block_at);
+    if (anchor < view.anchors.size() && view.anchors[anchor] == first) {
+      if (l.blocks_at + in.read(l.anchor_at(anchor) + uint64_t(l.value_bits), l.offset_bits) != block_at)
+        return "anchor " + std::to_string(anchor) + " does not point at the start of its block";
+      if (!w.fresh) return "the block of anchor " + std::to_string(anchor) + " does not start afresh";
+      ++anchor;
+    }
+    const double step = block_step(l.step, w.coarsening);
+    if (!w.fresh) g = regrid(g, step_before, step);
+    step_before = step;
+    uint64_t at = block_at + uint64_t(w.header_bits());
+    for (uint32_t k = 0; k < l.keys_in_block(b); ++k) {
+      const bool absolute = k == 0 && w.fresh;
+      for (int c = 0; c < 3; ++c) {
+        const int width = w.width(absolute, c);
+        const int64_t value = read_signed(in, at, width);
+        g.n[c] = absolute ? value : g.n[c] + value;
+        at += uint64_t(width);
+      }
+      const std::string problem = visit(first + k, g, step);
+      if (!problem.empty()) return problem;
+    }
+    block_at = at;
+  }
+  if (anchor != view.anchors.size()) return "anchors past the last block";
+  return "";
+}
+
+}  // namespace vela::codec::grid
+
+namespace vela::codec {
+
+uint64_t velocity_chained_track_bits(const TrackHeader& h, std::span<const uint8_t> payload, bool rotation) {
+  return grid::track_bits(rotation ? grid::rotation_layout(h) : grid::vector_layout(h), payload);
+}
+
+}  // namespace vela::codec

@@ -1,0 +1,122 @@
+// Internal: the storage the velocity-chained codec shares between its rotation and
+// vector tracks. A track keeps one integer 3-vector per key but the last (a
+// velocity or a displacement on a grid of step 2^−bits[1]), in blocks of
+// kChainedBlockKeys keys; every value is stored as the change from the key before
+// (a block that starts at an anchor stores its first value as is), each component
+// in the fewest bits that hold the block's changes. A block may use a grid 2^c
+// times coarser than the track's. Anchors (key 0, then block starts) store what
+// the codec needs to start there (a pose, a position) and their block's offset.
+//
+// Track layout (after bit_offset):
+//   anchors: num_anchors × [anchor value] [block offset: bits[2]]
+//   blocks:  [fresh: 1] [coarsening c: 2] [change widths x y z: 3 × 5]
+//            fresh: [first widths x y z: 3 × 5] [first value] [(keys − 1) × 3 changes]
+//            other: [keys × 3 changes], the first from the previous block's last value
+//            (fields in offset binary: value + 2^(width − 1); width 0 is 0)
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "codec/codecs.h"
+#include "vela/quantize.h"
+
+namespace vela::codec::grid {
+
+struct Vector {
+  int64_t n[3] = {0, 0, 0};
+};
+
+// The grid step of a block: the track's, doubled `coarsening` times.
+double block_step(double track_step, int coarsening);
+
+// Where the parts of one track are, from its header.
+struct Layout {
+  uint32_t records = 0;  // num_keys − 1
+  uint32_t blocks = 0;
+  int value_bits = 0;   // of an anchor's value
+  int offset_bits = 0;  // of an anchor's block offset
+  double step = 0;      // the track's grid
+  uint64_t anchors_at = 0;
+  uint64_t blocks_at = 0;
+
+  uint32_t keys_in_block(uint32_t block) const;
+  uint64_t anchor_at(size_t anchor) const {
+    return anchors_at + uint64_t(anchor) * (value_bits + offset_bits);
+  }
+};
+// A rotation's anchor value is its pose (smallest three: 2 + 3·bits[0] bits) and its
+// grid 2^−bits[1] rad; a translation's or scale's anchor value is its position (3
+// grid coordinates of bits[0] bits) and its grid 2^(8 − bits[1]) units.
+Layout rotation_layout(const TrackHeader& h);
+Layout vector_layout(const TrackHeader& h);
+
+// Anchor keys: 0, then block starts at least every `every_keys` keys (rounded up to
+// blocks) and every `every_frames` frames.
+std::vector<uint32_t> choose_anchors(std::span<const uint32_t> frames, uint32_t every_keys,
+                                     double every_frames);
+
+// The coarsening of `block` (0 where the list is short).
+uint8_t coarsening_of(std::span<const uint8_t> coarsening, uint32_t block);
+
+// Writes `values` (on their blocks' grids) as blocks; returns each block's offset
+// from the first block.
+std::vector<uint64_t> write_blocks(quant::BitWriter& out, std::span<const Vector> values,
+                                   std::span<const uint8_t> coarsening, std::span<const uint32_t> anchors,
+                                   double track_step);
+
+// The bits of a track laid out as `l` in `payload` (anchors and blocks), or
+// kInvalidTrackBits if its blocks do not fit.
+uint64_t track_bits(const Layout& l, std::span<const uint8_t> payload);
+
+// Appends every bit of `bits` to `out`.
+void append(quant::BitWriter& out, const quant::BitWriter& bits);
+
+// A block's header.
+struct BlockWidths {
+  bool fresh = true;       // starts afresh: its first value is stored as is
+  uint8_t coarsening = 0;  // its grid step is the track's · 2^coarsening
+  uint8_t first[3] = {0, 0, 0};
+  uint8_t change[3] = {0, 0, 0};
+  int first_bits() const { return fresh ? first[0] + first[1] + first[2] : change_bits(); }
+  int change_bits() const { return change[0] + change[1] + change[2]; }
+  int header_bits() const;
+  int width(bool first_key, int c) const { return first_key && fresh ? first[c] : change[c]; }
+};
+
+// Reads one track's values key after key, from an anchor on.
+class Reader {
+ public:
+  Reader(const TrackView& view, const Layout& layout, size_t anchor_index);
+  uint32_t key() const { return key_; }
+  // The grid step of the block of the last value next() returned.
+  double step() const { return block_step(l_.step, widths_.coarsening); }
+  // The value of key() on its block's grid (then moves to the next key).
+  Vector next();
+  // Moves to `key` (after the anchor, in its span), the key before which had the
+  // value `before` (grid step × integer): whole blocks are skipped by their widths.
+  void seek(uint32_t key, const double (&before)[3]);
+
+ private:
+  uint32_t block_end() const;
+  void start_block();
+  void enter_next_block();
+
+  quant::BitReader in_;
+  Layout l_;
+  uint32_t block_ = 0, key_ = 0;
+  uint64_t block_at_ = 0, at_ = 0;
+  BlockWidths widths_;
+  Vector current_;
+};
+
+// Walks every value of a track: anchors must sit at block starts, point at their
+// blocks, and those blocks be fresh; `visit(key, value, step)` may return a problem.
+// Returns "" or what is wrong.
+std::string check_track(const TrackView& view, const Layout& l,
+                        const std::function<std::string(uint32_t, const Vector&, double)>& visit);
+
+}  // namespace vela::codec::grid
