@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fuzz/fuzz_readers.h"
+#include "fuzz/fuzz_vela.h"
 
 namespace vela {
 namespace {
@@ -55,6 +56,12 @@ TEST(FuzzRegressions, AclSjson) { replay("fuzz_acl_sjson", fuzz::check_acl_sjson
 
 TEST(FuzzRegressions, Bvh) { replay("fuzz_bvh", fuzz::check_bvh); }
 
+TEST(FuzzRegressions, VelaLoader) {
+  replay("fuzz_vela_loader", [](std::string_view bytes) {
+    return fuzz::check_vela(std::span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()));
+  });
+}
+
 // The hand-made valid inputs must be accepted, so the replay also covers the
 // success path (sampling and hierarchy) and not only rejections.
 TEST(FuzzRegressions, ValidHandMadeInputsAreAccepted) {
@@ -67,6 +74,15 @@ TEST(FuzzRegressions, ValidHandMadeInputsAreAccepted) {
       parse_bvh(read_bytes(regressions_dir() / "fuzz_bvh/hand_good_small.bvh"), "hand_good_small");
   EXPECT_EQ(bvh.num_joints(), 2u);
   EXPECT_EQ(bvh.num_samples, 2u);
+  // One saved clip per codec, in the current format (the fuzzer's seeds for the loader).
+  for (const char* codec : {"velocity", "velocity_chained", "expmap", "keyframe"}) {
+    const std::string name = std::string("hand_good_") + codec + ".vela";
+    const std::string bytes = read_bytes(regressions_dir() / "fuzz_vela_loader" / name);
+    const CompressedClip clip =
+        deserialize_vela(std::span(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size()), name);
+    EXPECT_EQ(clip.codec, parse_codec(codec)) << name;
+    EXPECT_GT(clip.total_keys(), 0u) << name;
+  }
 }
 
 }  // namespace
