@@ -64,11 +64,11 @@ struct SampleArgs {
 };
 
 using SampleFn = void (*)(const SampleArgs&);
-// Writes the indices of the blocks of kBlock joints that hold a lane with
-// frame < frame0 or frame >= frame1 to `stale_blocks`; returns how many.
+// Writes the indices of the lanes with frame < frame0 or frame >= frame1 to
+// `stale_lanes` (room for `padded_count`), in increasing order; returns how many.
 // `padded_count` is a multiple of kBlock.
 using FindStaleFn = size_t (*)(const int32_t* frame0, const int32_t* frame1, size_t padded_count,
-                               int32_t frame, uint32_t* stale_blocks);
+                               int32_t frame, uint32_t* stale_lanes);
 
 struct KernelTable {
   size_t width = 1;                 // joints per step
@@ -85,7 +85,7 @@ struct Kernels {
   template <Variant V, bool kAos>
   static void sample(const SampleArgs& args);
   static size_t find_stale(const int32_t* frame0, const int32_t* frame1, size_t padded_count, int32_t frame,
-                           uint32_t* stale_blocks);
+                           uint32_t* stale_lanes);
 };
 
 extern template struct Kernels<ScalarTag>;

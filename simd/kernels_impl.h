@@ -170,17 +170,19 @@ inline Vec3b<O> evaluate_vector(const VectorStreams& s, size_t i, int32_t frame,
           O::fma(u, O::load(s.velocity[2] + i), z)};
 }
 
-// Writes `lanes` joints starting at joint i: whole vectors where the block is
-// full, through a stack buffer for the last, partial block (never past `count`).
+// Writes `lanes` joints starting at joint i: whole vectors (or, for AoS, a transpose
+// in registers) where the block is full; the last, partial block goes through a
+// stack buffer (never past `count`).
 template <class O, bool kAos>
 inline void store_block(const SampleArgs& a, size_t i, size_t lanes, const typename O::F (&v)[10]) {
   constexpr size_t W = O::width;
   if constexpr (kAos) {
-    alignas(64) float tmp[10][W];
-    for (int k = 0; k < 10; ++k) O::store_aligned(tmp[k], v[k]);
     float* out = a.aos + i * 10;
-    for (size_t l = 0; l < lanes; ++l)
-      for (int k = 0; k < 10; ++k) out[l * 10 + k] = tmp[k][l];
+    if (lanes == W) return O::store_transforms(out, v);
+    // Transposed into the buffer, then one contiguous copy of the lanes wanted.
+    alignas(64) float tmp[W * 10];
+    O::store_transforms(tmp, v);
+    for (size_t k = 0; k < lanes * 10; ++k) out[k] = tmp[k];
   } else if (lanes == W) {
     for (int k = 0; k < 10; ++k) O::store(a.soa[k] + i, v[k]);
   } else {
@@ -214,14 +216,12 @@ void Kernels<Tag>::sample(const SampleArgs& a) {
 
 template <class Tag>
 size_t Kernels<Tag>::find_stale(const int32_t* frame0, const int32_t* frame1, size_t padded_count,
-                                int32_t frame, uint32_t* stale_blocks) {
+                                int32_t frame, uint32_t* stale_lanes) {
   using O = typename OpsFor<Tag>::type;
   size_t found = 0;
-  for (size_t b = 0; b < padded_count / kBlock; ++b) {
-    bool stale = false;
-    for (size_t k = b * kBlock; k < (b + 1) * kBlock; k += O::width)
-      stale = O::any_stale(frame0 + k, frame1 + k, frame) || stale;
-    if (stale) stale_blocks[found++] = uint32_t(b);
+  for (size_t i = 0; i < padded_count; i += O::width) {
+    for (uint32_t mask = O::stale_mask(frame0 + i, frame1 + i, frame); mask != 0; mask &= mask - 1)
+      stale_lanes[found++] = uint32_t(i) + uint32_t(__builtin_ctz(mask));
   }
   return found;
 }

@@ -29,8 +29,11 @@ struct ScalarOps {
     c = std::cos(x);
   }
   static F frame_u(const int32_t* frame0, int32_t frame, F frac) { return float(frame - *frame0) + frac; }
-  static bool any_stale(const int32_t* frame0, const int32_t* frame1, int32_t frame) {
-    return frame < *frame0 || frame >= *frame1;
+  static uint32_t stale_mask(const int32_t* frame0, const int32_t* frame1, int32_t frame) {
+    return frame < *frame0 || frame >= *frame1 ? 1u : 0u;
+  }
+  static void store_transforms(float* out, const F (&v)[10]) {
+    for (int k = 0; k < 10; ++k) out[k] = v[k];
   }
 };
 

@@ -12,6 +12,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "simd/aos_store_x86.h"
+
 namespace vela::simd {
 
 template <class A>
@@ -53,10 +55,44 @@ struct XsimdOps {
   static F frame_u(const int32_t* frame0, int32_t frame, const F& frac) {
     return xsimd::batch_cast<float>(I(frame) - load_int(frame0)) + frac;
   }
-  // Whether any lane has frame < frame0 or frame >= frame1.
-  static bool any_stale(const int32_t* frame0, const int32_t* frame1, int32_t frame) {
+  // Bit l set where lane l has frame < frame0 or frame >= frame1.
+  static uint32_t stale_mask(const int32_t* frame0, const int32_t* frame1, int32_t frame) {
     const I f(frame);
-    return xsimd::any((f < load_int(frame0)) || (f >= load_int(frame1)));
+    const auto stale = (f < load_int(frame0)) || (f >= load_int(frame1));
+    using Register = typename decltype(stale)::register_type;
+    const Register bits = stale;
+#if defined(__AVX512F__)
+    if constexpr (width == 16) return uint32_t(bits);
+#endif
+#if defined(__AVX__)
+    if constexpr (width == 8) return uint32_t(_mm256_movemask_ps(_mm256_castsi256_ps(bits)));
+#endif
+    if constexpr (width == 4) return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(bits)));
+  }
+  // One full block of `width` joints as packed Transformf, transposed in registers.
+  static void store_transforms(float* out, const F (&v)[10]) {
+#if defined(__AVX512F__)
+    if constexpr (width == 16) {
+      __m256 lo[10], hi[10];
+      for (int k = 0; k < 10; ++k) {
+        lo[k] = _mm512_castps512_ps256(v[k]);
+        hi[k] = _mm512_extractf32x8_ps(v[k], 1);
+      }
+      AosStore<A>::store8(out, lo);
+      AosStore<A>::store8(out + 80, hi);
+      return;
+    }
+#endif
+#if defined(__AVX__)
+    if constexpr (width == 8) {
+      __m256 r[10];
+      for (int k = 0; k < 10; ++k) r[k] = v[k];
+      AosStore<A>::store8(out, r);
+      return;
+    }
+#endif
+    if constexpr (width == 4)
+      AosStore<A>::store4(out, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]);
   }
 };
 

@@ -164,6 +164,22 @@ TEST(RuntimeContext, ErrorsSayWhatIsWrong) {
   EXPECT_THROW(sample_reference(clip, 0.0, exact), Error);
 }
 
+// A Context checks every track once, when it is built (key crossings then trust the
+// checked views): a header pointing outside the clip's arrays fails there, not mid-play.
+TEST(RuntimeContext, MalformedTracksAreRejectedAtConstruction) {
+  for (const Codec codec : kCodecs) {
+    CompressedClip clip = testing::compressed_synthetic(codec);
+    TrackHeader* animated = nullptr;
+    for (TrackHeader& h : clip.rotations)
+      if (h.kind == TrackKind::animated) animated = &h;
+    ASSERT_NE(animated, nullptr) << codec_name(codec);
+    animated->first_key = uint32_t(clip.key_frames.size());
+    EXPECT_THROW(Context(clip, default_variant(codec), Isa::scalar), Error) << codec_name(codec);
+    std::vector<Transformd> exact(clip.num_joints());
+    EXPECT_THROW(sample_reference(clip, 0.0, exact), Error) << codec_name(codec);
+  }
+}
+
 TEST(RuntimeContext, VelaIsaSelectsOrRefuses) {
   const char* saved = std::getenv("VELA_ISA");
   const std::string keep = saved ? saved : "";

@@ -220,20 +220,29 @@ TEST_P(KernelTest, EveryVariantMatchesTheExactModelWithinItsBound) {
   }
 }
 
-TEST_P(KernelTest, FindStaleReportsExactlyTheBlocksWithAStaleLane) {
+TEST_P(KernelTest, FindStaleReportsExactlyTheStaleLanes) {
   const Isa isa = GetParam();
   if (!isa_supported(isa)) GTEST_SKIP() << isa_name(isa) << " is not supported on this machine";
   const size_t n = 64;
   Stream<int32_t> f0(n), f1(n);
   for (size_t i = 0; i < n; ++i) f0.data[i] = 10, f1.data[i] = 20;
-  f0.data[17] = 16;  // block 1: frame 15 < frame0
-  f1.data[63] = 15;  // block 3: frame 15 >= frame1
-  uint32_t blocks[4] = {99, 99, 99, 99};
-  const size_t found = simd::kernels_for(isa).find_stale(f0.data, f1.data, n, 15, blocks);
-  ASSERT_EQ(found, 2u);
-  EXPECT_EQ(blocks[0], 1u);
-  EXPECT_EQ(blocks[1], 3u);
-  EXPECT_EQ(simd::kernels_for(isa).find_stale(f0.data, f1.data, n, 20, blocks), 4u);
+  f0.data[17] = 16;  // frame 15 < frame0
+  f0.data[18] = 15;  // frame 15 == frame0: fresh
+  f1.data[31] = 16;  // frame 15 < frame1: fresh
+  f1.data[32] = 15;  // frame 15 >= frame1
+  f1.data[63] = 15;
+  std::vector<uint32_t> lanes(n, 99);
+  const size_t found = simd::kernels_for(isa).find_stale(f0.data, f1.data, n, 15, lanes.data());
+  ASSERT_EQ(found, 3u);
+  EXPECT_EQ(lanes[0], 17u);
+  EXPECT_EQ(lanes[1], 32u);
+  EXPECT_EQ(lanes[2], 63u);
+  EXPECT_EQ(lanes[3], 99u);
+  ASSERT_EQ(simd::kernels_for(isa).find_stale(f0.data, f1.data, n, 20, lanes.data()), n);
+  for (size_t i = 0; i < n; ++i) EXPECT_EQ(lanes[i], i);
+  ASSERT_EQ(simd::kernels_for(isa).find_stale(f0.data, f1.data, n, 12, lanes.data()), 2u);
+  EXPECT_EQ(lanes[0], 17u);
+  EXPECT_EQ(lanes[1], 18u);
 }
 
 TEST_P(KernelTest, ConstantChannelsAreCopied) {

@@ -43,12 +43,14 @@ for line in open(sys.argv[2]):
 joints = r["joints"]
 print(f"{bench['clip']} ({joints} joints, {bench['codec']}), {sys.argv[3]} {sys.argv[4]} {sys.argv[5]}: "
       f"{total / calls:.0f} instructions per pose, {total / calls / joints:.1f} per joint ({calls} poses)")
-annotate = subprocess.run(["callgrind_annotate", "--threshold=100", sys.argv[2]], capture_output=True,
-                          text=True).stdout
+# Self cost per function only: --auto=no drops the annotated source, whose "=>" call
+# lines carry inclusive costs and would be counted twice.
+annotate = subprocess.run(["callgrind_annotate", "--threshold=100", "--auto=no", sys.argv[2]],
+                          capture_output=True, text=True).stdout
 rows = []
 for l in annotate.splitlines():
     m = re.match(r"\s*([\d,]+) \([^)]*\)\s+(.*)", l)
-    if m and "PROGRAM TOTALS" not in l:
+    if m and "PROGRAM TOTALS" not in l and "=>" not in m.group(2):
         rows.append((int(m.group(1).replace(",", "")), m.group(2)))
 # Where the instructions go: the per-ISA kernels (arithmetic, loads, stores of every
 # joint), the stale-lane search, the refresh loop, and the scalar segment decoding

@@ -39,8 +39,10 @@ struct PoseSoA {
 // left their cached segment are decoded again. One thread at a time per context.
 class Context {
  public:
-  // Binds to `clip` (which must outlive the context), decodes with `variant`
-  // (default: the one the clip was compressed for) on `isa` (default: default_isa()).
+  // Binds to `clip` (which must outlive the context and not change while it is
+  // bound), decodes with `variant` (default: the one the clip was compressed for) on
+  // `isa` (default: default_isa()). Checks every track header here, once: throws
+  // vela::Error if one points outside the clip's arrays.
   explicit Context(const CompressedClip& clip);
   Context(const CompressedClip& clip, Variant variant, Isa isa);
   ~Context();

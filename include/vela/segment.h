@@ -22,7 +22,8 @@ struct RotationSegment {
   Quatd q;              // velocity*/keyframe: pose at frame0; constant: the value
   Vec3d axis{1, 0, 0};  // velocity*: unit rotation axis (in the key's local frame)
   double speed = 0;     // velocity*: radians per frame, speed·(frame1−frame0) ≤ π
-  Vec3d v0;             // expmap: rotation vector at frame0
+  Vec3d v0;             // expmap: rotation vector at frame0 (velocity_chained: the
+                        // key's grid velocity, which its decoder continues from)
   Vec3d delta;          // expmap: change of the rotation vector per frame
   Quatd q1;             // keyframe: pose at frame1 (aligned with q)
 };

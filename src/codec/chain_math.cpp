@@ -1,17 +1,35 @@
 #include "codec/chain_math.h"
 
 namespace vela::codec {
+namespace {
+
+// Taylor coefficients (−1)^k/(2k+1)! and (−1)^k/(2k)!, k = 1…10, each the double
+// nearest the exact fraction. For |x| <= π/2 the first omitted terms are
+// x^23/23! < 1.3e-18 and x^22/22! < 1.9e-17; with rounding the results are within
+// 2.3e-16 of sin and cos (tests/test_codec_tracks.cpp checks 4e-16).
+constexpr double kSin[10] = {-1.6666666666666666e-01, 8.3333333333333332e-03,  -1.9841269841269841e-04,
+                             2.7557319223985893e-06,  -2.5052108385441720e-08, 1.6059043836821613e-10,
+                             -7.6471637318198164e-13, 2.8114572543455206e-15,  -8.2206352466243300e-18,
+                             1.9572941063391263e-20};
+constexpr double kCos[10] = {-5.0000000000000000e-01, 4.1666666666666664e-02,  -1.3888888888888889e-03,
+                             2.4801587301587302e-05,  -2.7557319223985888e-07, 2.0876756987868100e-09,
+                             -1.1470745597729725e-11, 4.7794773323873853e-14,  -1.5619206968586225e-16,
+                             4.1103176233121648e-19};
+
+// Σ c[k]·x2^k, k = 0…9, by Horner's rule (plain × and +: -ffp-contract=off keeps
+// them unfused, so every build rounds the same way).
+double series(const double (&c)[10], double x2) {
+  double p = c[9];
+  for (int k = 8; k >= 0; --k) p = p * x2 + c[k];
+  return p;
+}
+
+}  // namespace
 
 void chain_sincos(double x, double& s, double& c) {
   const double x2 = x * x;
-  // Horner from the highest term: sin = x (1 − x²/(2·3) (1 − x²/(4·5) (…))).
-  double sin_series = 1.0, cos_series = 1.0;
-  for (int k = 12; k >= 1; --k) {
-    sin_series = 1.0 - x2 / double((2 * k) * (2 * k + 1)) * sin_series;
-    cos_series = 1.0 - x2 / double((2 * k - 1) * (2 * k)) * cos_series;
-  }
-  s = x * sin_series;
-  c = cos_series;
+  s = x + x * x2 * series(kSin, x2);
+  c = 1.0 + x2 * series(kCos, x2);
 }
 
 RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis,
@@ -26,7 +44,6 @@ RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1,
   seg.speed = angle / span;
   seg.v0 = {0, 0, 0};
   seg.delta = {0, 0, 0};
-  seg.q1 = chain_end(seg);
   return seg;
 }
 

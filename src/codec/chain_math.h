@@ -14,11 +14,14 @@
 
 namespace vela::codec {
 
-// sin and cos of x for |x| <= π/2 (Taylor series to x^25, error < 1e-16).
+// sin and cos of x for |x| <= π/2: Taylor series to x^21 and x^20 with precomputed
+// coefficients (no division), within 2.3e-16 of the exact values.
 void chain_sincos(double x, double& s, double& c);
 
 // The segment [frame0, frame1) starting at pose q and turning by `angle` (radians,
-// in [0, π]) about the unit `axis` (in q's local frame) by frame1.
+// in [0, π]) about the unit `axis` (in q's local frame) by frame1. Its end pose
+// (q1) is left unset: only the chained codec needs it, to start the next segment,
+// and it computes it with chain_end when it does.
 RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis,
                                  double angle);
 

@@ -46,7 +46,12 @@ TrackView track_view(const CompressedClip& clip, TrackType type, uint32_t joint)
                   ": an animated track needs 2 keys");
     view.frames = checked_span(clip.key_frames, h.first_key, h.num_keys, "key frames", clip, joint);
     view.anchors = checked_span(clip.anchor_keys, h.first_anchor, h.num_anchors, "anchors", clip, joint);
-    const uint64_t bits = track_payload_bits(clip.codec, type == TrackType::rotation, h, clip.payload);
+    // A velocity-chained track's size is the sum of its blocks: walking them on every
+    // call would cost more than the decode, and every read of the payload is checked
+    // anyway, so only the start is checked here (the loader checks the whole track).
+    const uint64_t bits = clip.codec == Codec::velocity_chained
+                              ? 0
+                              : track_payload_bits(clip.codec, type == TrackType::rotation, h, clip.payload);
     if (h.bit_offset > uint64_t(clip.payload.size()) * 8 ||
         bits > uint64_t(clip.payload.size()) * 8 - h.bit_offset)
       throw Error(clip.name + ": decode: joint " + std::to_string(joint) + ": keys go past the payload");

@@ -4,6 +4,8 @@
 #include <limits>
 #include <new>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "runtime/context_state.h"
 #include "runtime/frame_position.h"
@@ -88,21 +90,26 @@ void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
   }
 }
 
-bool stale(const int32_t* frame0, const int32_t* frame1, size_t j, int32_t frame) {
-  return frame < frame0[j] || frame >= frame1[j];
+// The frames for which no lane of (frame0, frame1) is stale (padding lanes never are).
+FreshFrames fresh_frames(const int32_t* frame0, const int32_t* frame1, size_t padded) {
+  FreshFrames f{std::numeric_limits<int32_t>::min(), kNever};
+  for (size_t j = 0; j < padded; ++j) {
+    f.from = std::max(f.from, frame0[j]);
+    f.until = std::min(f.until, frame1[j]);
+  }
+  return f;
 }
 
-// Calls load(j) for every real joint whose lane in (frame0, frame1) is stale.
+// Calls load(j) for every real joint whose lane in (frame0, frame1) is stale, unless
+// `fresh` shows there is none; then updates `fresh`.
 template <class Load>
-void refresh_channel(Context::State& s, const int32_t* frame0, const int32_t* frame1, int32_t frame,
-                     Load load) {
-  const size_t blocks = s.kernels->find_stale(frame0, frame1, s.padded, frame, s.stale_blocks.data());
-  for (size_t b = 0; b < blocks; ++b) {
-    const size_t first = size_t(s.stale_blocks[b]) * simd::kBlock;
-    const size_t last = std::min(first + simd::kBlock, s.joints);
-    for (size_t j = first; j < last; ++j)
-      if (stale(frame0, frame1, j, frame)) load(j);
-  }
+void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame0, const int32_t* frame1,
+                     int32_t frame, Load load) {
+  if (fresh.contains(frame)) return;
+  const size_t found = s.kernels->find_stale(frame0, frame1, s.padded, frame, s.stale_lanes.data());
+  for (size_t k = 0; k < found; ++k)
+    if (s.stale_lanes[k] < s.joints) load(s.stale_lanes[k]);
+  fresh = fresh_frames(frame0, frame1, s.padded);
 }
 
 }  // namespace
@@ -121,21 +128,24 @@ void Context::State::invalidate() {
     fill(f1 + joints, padded - joints, kNever);
   }
   for (RotationSegment& seg : rotation_segments) seg = RotationSegment{};
+  fresh_rotation = fresh_translation = fresh_scale = FreshFrames{};
 }
 
 void Context::State::prepare(double time) {
   const FramePosition pos = frame_position(*clip, time);
   const int32_t frame = int32_t(pos.frame);
-  refresh_channel(*this, rotation.frame0, rotation.frame1, frame, [&](size_t j) {
+  const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
+  refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, [&](size_t j) {
     RotationSegment& cached = rotation_segments[j];
-    cached = fetch_rotation(*clip, uint32_t(j), pos.frame, &cached);
+    cached = fetch_rotation(views.rotation[j], bind[j].rotation, pos.frame, &cached);
     write_rotation(*this, j, cached);
   });
-  refresh_channel(*this, translation.frame0, translation.frame1, frame, [&](size_t j) {
-    write_vector(translation, j, fetch_translation(*clip, uint32_t(j), pos.frame));
+  refresh_channel(*this, fresh_translation, translation.frame0, translation.frame1, frame, [&](size_t j) {
+    write_vector(translation, j, fetch_vector(views.translation[j], bind[j].translation, pos.frame));
   });
-  refresh_channel(*this, scale.frame0, scale.frame1, frame,
-                  [&](size_t j) { write_vector(scale, j, fetch_scale(*clip, uint32_t(j), pos.frame)); });
+  refresh_channel(*this, fresh_scale, scale.frame0, scale.frame1, frame, [&](size_t j) {
+    write_vector(scale, j, fetch_vector(views.scale[j], bind[j].scale, pos.frame));
+  });
   args.frame = frame;
   args.frac = float(pos.frac);
 }
@@ -143,7 +153,7 @@ void Context::State::prepare(double time) {
 Context::Context(const CompressedClip& clip) : Context(clip, clip.variant, default_isa()) {}
 
 Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(std::make_unique<State>()) {
-  check_clip_shape(clip);
+  TrackViews views = validated_track_views(clip);  // throws on a malformed clip
   if (!variant_supports(clip.codec, variant))
     throw Error(std::string("decoder variant '") + variant_name(variant) + "' cannot play the " +
                 codec_name(clip.codec) +
@@ -154,6 +164,7 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
         "' is not supported by this CPU or operating system (best supported: " + isa_name(best_isa()) + ")");
   State& s = *state_;
   s.clip = &clip;
+  s.views = std::move(views);
   s.variant = variant;
   s.isa = isa;
   s.kernels = &simd::kernels_for(isa);
@@ -209,7 +220,7 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
   a.count = s.joints;
 
   s.rotation_segments.resize(s.joints);
-  s.stale_blocks.resize(s.padded / simd::kBlock);
+  s.stale_lanes.resize(s.padded);
   s.invalidate();
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <vector>
 
+#include "runtime/segment_fetch.h"
 #include "simd/kernels.h"
 #include "vela/runtime.h"
 #include "vela/segment.h"
@@ -39,6 +40,14 @@ struct VectorStore {
   int32_t* frame1;
 };
 
+// The frames [from, until) for which no lane of a channel is stale: the
+// intersection of its lanes' [frame0, frame1), recomputed after each refresh. A
+// frame inside it needs no search (on a 24 Hz clip played at 60 Hz, most poses).
+struct FreshFrames {
+  int32_t from = 1, until = 0;  // empty: stale for every frame
+  bool contains(int32_t frame) const { return frame >= from && frame < until; }
+};
+
 }  // namespace runtime
 
 struct Context::State {
@@ -54,8 +63,10 @@ struct Context::State {
   runtime::VectorStore translation{}, scale{};
   simd::SampleArgs args;  // streams bound once; frame and outputs set per call
 
+  runtime::TrackViews views;  // validated once, at construction
+  runtime::FreshFrames fresh_rotation, fresh_translation, fresh_scale;
   std::vector<RotationSegment> rotation_segments;  // per joint, for the chained codec's decoder
-  std::vector<uint32_t> stale_blocks;              // scratch of find_stale
+  std::vector<uint32_t> stale_lanes;               // scratch of find_stale
 
   // Refreshes every stale lane for `frame` and sets args.frame/frac.
   void prepare(double time);

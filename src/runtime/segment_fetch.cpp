@@ -2,7 +2,7 @@
 
 #include <string>
 
-#include "vela/decode.h"
+#include "codec/codecs.h"
 #include "vela/error.h"
 
 namespace vela::runtime {
@@ -29,47 +29,100 @@ VectorSegment constant_vector(const Vec3d& v) {
   return s;
 }
 
-// Whether `frame` lies in the segment right after `cached` on this track.
-bool in_next_segment(const CompressedClip& clip, const TrackHeader& track, const RotationSegment& cached,
-                     uint32_t frame) {
-  if (cached.frame1 == kForever || cached.frame1 <= cached.frame0 || frame < cached.frame1) return false;
-  const uint64_t next_end = uint64_t(track.first_key) + cached.key + 2;
-  if (cached.key + 2 >= track.num_keys || next_end >= clip.key_frames.size()) return false;
-  return frame < clip.key_frames[next_end];
+// Whether `s` is a decoded segment of an animated track (not a constant, nor the
+// blank segment a reset Context holds).
+bool animated_segment(const RotationSegment& s) { return s.frame1 != kForever && s.frame1 > s.frame0; }
+
+// Whether `frame` lies in the segment right after the animated segment `cached`.
+bool in_next_segment(const codec::TrackView& view, const RotationSegment& cached, uint32_t frame) {
+  if (frame < cached.frame1) return false;
+  const uint64_t next_end = uint64_t(cached.key) + 2;
+  return next_end < view.frames.size() && frame < view.frames[next_end];
 }
 
-}  // namespace
+RotationSegment decode_key(const codec::TrackView& view, uint32_t key, const RotationSegment* previous) {
+  switch (view.codec) {
+    case Codec::velocity:
+      return codec::decode_velocity_key(view, key);
+    case Codec::velocity_chained:
+      return codec::decode_velocity_chained_key(view, key, previous);
+    case Codec::expmap:
+      return codec::decode_expmap_key(view, key);
+    case Codec::keyframe:
+      return codec::decode_keyframe_key(view, key);
+  }
+  throw Error("decode: unknown codec " + std::to_string(int(view.codec)));
+}
 
-RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame,
-                               const RotationSegment* cached) {
-  const TrackHeader& track = clip.rotations[joint];
-  if (track.kind == TrackKind::bind) return constant_rotation(clip.skeleton.bind_pose[joint].rotation);
-  const RotationSegment* previous =
-      cached && track.kind == TrackKind::animated && in_next_segment(clip, track, *cached, frame) ? cached
-                                                                                                  : nullptr;
-  RotationSegment s = decode_rotation_segment(clip, joint, frame, previous);
-  if (track.kind == TrackKind::constant || s.frame1 == kForever) {
-    const uint32_t key = s.key;
+// An animated track's segment holding `frame`. Playing forward, a crossing lands in
+// the segment after the cached one, whose key needs no search.
+RotationSegment animated_rotation(const codec::TrackView& view, uint32_t frame,
+                                  const RotationSegment* cached) {
+  const RotationSegment* earlier = cached && animated_segment(*cached) ? cached : nullptr;
+  const uint32_t key = earlier && in_next_segment(view, *earlier, frame)
+                           ? earlier->key + 1
+                           : codec::segment_key(view.frames, frame);
+  // An earlier segment of the same track lets velocity_chained continue its chain.
+  RotationSegment s = decode_key(view, key, earlier && earlier->key < key ? earlier : nullptr);
+  if (s.frame1 == kForever) {
+    const uint32_t k = s.key;
     s = constant_rotation(s.q);
-    s.key = key;
+    s.key = k;
   }
   return s;
 }
 
-VectorSegment fetch_translation(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
-  const TrackHeader& track = clip.translations[joint];
-  if (track.kind == TrackKind::bind) return constant_vector(clip.skeleton.bind_pose[joint].translation);
-  VectorSegment s = decode_translation_segment(clip, joint, frame);
-  if (track.kind == TrackKind::constant || s.frame1 == kForever) s = constant_vector(s.value);
+}  // namespace
+
+TrackViews validated_track_views(const CompressedClip& clip) {
+  check_clip_shape(clip);
+  TrackViews views;
+  const uint32_t n = uint32_t(clip.num_joints());
+  views.rotation.reserve(n);
+  views.translation.reserve(n);
+  views.scale.reserve(n);
+  for (uint32_t j = 0; j < n; ++j) {
+    views.rotation.push_back(codec::track_view(clip, codec::TrackType::rotation, j));
+    views.translation.push_back(codec::track_view(clip, codec::TrackType::translation, j));
+    views.scale.push_back(codec::track_view(clip, codec::TrackType::scale, j));
+  }
+  return views;
+}
+
+RotationSegment fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame,
+                               const RotationSegment* cached) {
+  switch (view.header.kind) {
+    case TrackKind::bind:
+      return constant_rotation(bind);
+    case TrackKind::constant:
+      return constant_rotation(codec::decode_rotation(view, frame, bind, nullptr).q);
+    case TrackKind::animated:
+      break;
+  }
+  return animated_rotation(view, frame, cached);
+}
+
+VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame) {
+  if (view.header.kind == TrackKind::bind) return constant_vector(bind);
+  VectorSegment s = codec::decode_vector(view, frame, bind);
+  if (view.header.kind == TrackKind::constant || s.frame1 == kForever) s = constant_vector(s.value);
   return s;
 }
 
+RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame,
+                               const RotationSegment* cached) {
+  const codec::TrackView view = codec::track_view(clip, codec::TrackType::rotation, joint);
+  return fetch_rotation(view, clip.skeleton.bind_pose.at(joint).rotation, frame, cached);
+}
+
+VectorSegment fetch_translation(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
+  const codec::TrackView view = codec::track_view(clip, codec::TrackType::translation, joint);
+  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).translation, frame);
+}
+
 VectorSegment fetch_scale(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
-  const TrackHeader& track = clip.scales[joint];
-  if (track.kind == TrackKind::bind) return constant_vector(clip.skeleton.bind_pose[joint].scale);
-  VectorSegment s = decode_scale_segment(clip, joint, frame);
-  if (track.kind == TrackKind::constant || s.frame1 == kForever) s = constant_vector(s.value);
-  return s;
+  const codec::TrackView view = codec::track_view(clip, codec::TrackType::scale, joint);
+  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).scale, frame);
 }
 
 void check_clip_shape(const CompressedClip& clip) {

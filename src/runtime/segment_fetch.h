@@ -5,7 +5,9 @@
 #pragma once
 
 #include <cstdint>
+#include <vector>
 
+#include "codec/track_view.h"
 #include "vela/compressed_clip.h"
 #include "vela/segment.h"
 
@@ -13,8 +15,23 @@ namespace vela::runtime {
 
 inline constexpr uint32_t kForever = UINT32_MAX;  // frame1 of constant and bind tracks
 
-// `cached` is the joint's previous segment (or null); it is passed on to the
-// decoder when `frame` lies in the very next segment (velocity_chained uses it).
+// Every track of a clip, each validated once by codec::track_view (which throws
+// vela::Error if a header points outside the clip's arrays). A Context keeps these:
+// the clip cannot change while a Context refers to it, so a key crossing reuses the
+// view instead of building and checking it again.
+struct TrackViews {
+  std::vector<codec::TrackView> rotation, translation, scale;  // one per joint
+};
+TrackViews validated_track_views(const CompressedClip& clip);
+
+// `cached` is the joint's previous segment on this track (or null): when `frame`
+// lies in the very next segment its key is the next one (no search), and the
+// velocity_chained decoder starts from it instead of from an anchor.
+RotationSegment fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame,
+                               const RotationSegment* cached);
+VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame);
+
+// The same on a clip, validating the track on every call (the reference sampler).
 RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame,
                                const RotationSegment* cached);
 VectorSegment fetch_translation(const CompressedClip& clip, uint32_t joint, uint32_t frame);
