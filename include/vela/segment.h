@@ -16,16 +16,17 @@
 namespace vela {
 
 struct RotationSegment {
-  uint32_t key = 0;     // index of the key that starts the segment, within the track
-  uint32_t frame0 = 0;  // the segment covers frames [frame0, frame1)
-  uint32_t frame1 = 0;  // (for a constant or bind track: frame1 = UINT32_MAX)
-  Quatd q;              // velocity*/keyframe: pose at frame0; constant: the value
-  Vec3d axis{1, 0, 0};  // velocity*: unit rotation axis (in the key's local frame)
-  double speed = 0;     // velocity*: radians per frame, speed·(frame1−frame0) ≤ π
-  Vec3d v0;             // expmap: rotation vector at frame0 (velocity_chained: the
-                        // key's grid velocity, which its decoder continues from)
-  Vec3d delta;          // expmap: change of the rotation vector per frame
-  Quatd q1;             // keyframe: pose at frame1 (aligned with q)
+  uint32_t key = 0;        // index of the key that starts the segment, within the track
+  uint32_t frame0 = 0;     // the segment covers frames [frame0, frame1)
+  uint32_t frame1 = 0;     // (for a constant or bind track: frame1 = UINT32_MAX)
+  Quatd q;                 // velocity*/keyframe: pose at frame0; constant: the value
+  Vec3d axis{1, 0, 0};     // velocity*: unit rotation axis (in the key's local frame)
+  double speed = 0;        // velocity*: radians per frame, speed·(frame1−frame0) ≤ π
+  Vec3d v0;                // expmap: rotation vector at frame0 (velocity_chained: the
+                           // key's grid velocity, which its decoder continues from)
+  Vec3d delta;             // expmap: change of the rotation vector per frame
+  Quatd q1;                // keyframe: pose at frame1 (aligned with q)
+  uint64_t block_bit = 0;  // velocity_chained: where the block of `key` starts (0: not known)
 };
 
 struct VectorSegment {  // translations and scales
@@ -34,6 +35,10 @@ struct VectorSegment {  // translations and scales
   uint32_t frame1 = 0;
   Vec3d value;     // at frame0
   Vec3d velocity;  // change per frame
+  // velocity_chained: value at frame1 − value, exactly as the decoder adds it (the
+  // next key starts there; velocity is this over frame1 − frame0, rounded).
+  Vec3d displacement;
+  uint64_t block_bit = 0;  // velocity_chained: where the block of `key` starts (0: not known)
 };
 
 // The exact motion models in double precision: the reference every runtime path

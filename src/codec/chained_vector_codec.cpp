@@ -119,7 +119,7 @@ Vec3d displacement(const Vector& g, double step) {
 
 }  // namespace
 
-VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key) {
+VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, const VectorSegment* previous) {
   if (view.anchors.empty() || view.anchors[0] != 0)
     throw Error("decode: a velocity_chained track must have an anchor at key 0");
   const grid::Layout l = grid::vector_layout(view.header);
@@ -128,8 +128,21 @@ VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key) {
   if (*it % kChainedBlockKeys != 0)
     throw Error("decode: velocity-chained track: anchor key " + std::to_string(*it) +
                 " does not start a block");
-  grid::Reader reader(view, l, anchor_index);
-  Vec3d value = read_anchor_value(view, l, anchor_index);
+  if (previous && previous->key == key) return *previous;
+  const bool resume = previous && previous->key >= *it && previous->key < key;
+  grid::Reader reader = resume && previous->block_bit > 0
+                            ? grid::Reader(view, l, previous->key / kChainedBlockKeys, previous->block_bit)
+                            : grid::Reader(view, l, anchor_index);
+  Vec3d value;
+  if (resume) {
+    // Continue from the cached segment: the next key starts where it ends, and its
+    // displacement is what the next key's change is counted from.
+    const Vec3d& d = previous->displacement;
+    reader.seek(previous->key + 1, {d.x, d.y, d.z});
+    value = previous->value + d;
+  } else {
+    value = read_anchor_value(view, l, anchor_index);
+  }
   while (reader.key() < key) {
     const Vector g = reader.next();
     value = value + displacement(g, reader.step());
@@ -140,7 +153,9 @@ VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key) {
   s.frame0 = view.frames[key];
   s.frame1 = view.frames[key + 1];
   s.value = value;
-  s.velocity = displacement(g, reader.step()) * (1.0 / double(s.frame1 - s.frame0));
+  s.displacement = displacement(g, reader.step());
+  s.block_bit = reader.block_at();
+  s.velocity = s.displacement * (1.0 / double(s.frame1 - s.frame0));
   return s;
 }
 

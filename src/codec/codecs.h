@@ -91,10 +91,14 @@ EncodedTrack encode_vector_track(const VectorTrackInput& input);
 // velocity_chained: positions chained by displacements on a grid of 2^(8 − bits[1])
 // units, stored as grid_blocks.h describes (an anchor's value: its position).
 EncodedTrack encode_chained_vector_track(const VectorTrackInput& input);
-VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key);
+// `previous`, if not null, is an earlier segment of the same track: the decoder
+// continues from it when no anchor lies between.
+VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, const VectorSegment* previous);
 std::string chained_vector_problem(const TrackView& view);
 EncodedTrack encode_constant_vector(Vec3d v);  // 3 float params
-VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind);
+// `previous` (or null): an earlier segment of the track, for velocity_chained.
+VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind,
+                            const VectorSegment* previous = nullptr);
 
 // Shared pieces of the velocity codecs.
 namespace velocity_detail {

@@ -82,7 +82,7 @@ int64_t change_at(std::span<const Vector> values, std::span<const uint8_t> coars
 
 int BlockWidths::header_bits() const { return fresh ? kFreshHeaderBits : kHeaderBits; }
 
-double block_step(double track_step, int coarsening) { return std::ldexp(track_step, coarsening); }
+double block_step(double track_step, int coarsening) { return track_step * double(1 << coarsening); }
 
 uint32_t Layout::keys_in_block(uint32_t block) const {
   return std::min(kChainedBlockKeys, records - block * kChainedBlockKeys);
@@ -96,7 +96,7 @@ Layout layout_of(const TrackHeader& h, int anchor_value_bits, int step_exponent)
   l.blocks = (l.records + kChainedBlockKeys - 1) / kChainedBlockKeys;
   l.value_bits = anchor_value_bits;
   l.offset_bits = h.bits[2];
-  l.step = std::ldexp(1.0, step_exponent);
+  l.step = std::bit_cast<double>(uint64_t(1023 + step_exponent) << 52);  // 2^e, exactly (|e| < 1000)
   l.anchors_at = h.bit_offset;
   l.blocks_at = l.anchor_at(h.num_anchors);
   return l;
@@ -189,6 +189,11 @@ Reader::Reader(const TrackView& view, const Layout& layout, size_t anchor_index)
                 " does not start afresh");
 }
 
+Reader::Reader(const TrackView& view, const Layout& layout, uint32_t block, uint64_t block_at)
+    : in_(view.reader()), l_(layout), block_(block), key_(block * kChainedBlockKeys), block_at_(block_at) {
+  start_block();
+}
+
 Vector Reader::next() {
   if (key_ == block_end()) enter_next_block();
   const bool absolute = key_ == block_ * kChainedBlockKeys && widths_.fresh;
@@ -204,7 +209,8 @@ Vector Reader::next() {
 
 void Reader::seek(uint32_t key, const double (&before)[3]) {
   while (key - 1 >= block_end()) enter_next_block();
-  for (int c = 0; c < 3; ++c) current_.n[c] = std::llround(before[c] / step());
+  // `before` is a grid point of this block: the quotient is an exact integer.
+  for (int c = 0; c < 3; ++c) current_.n[c] = int64_t(before[c] / step());
   const uint32_t first = block_ * kChainedBlockKeys;
   at_ = block_at_ + uint64_t(widths_.header_bits());
   if (key > first) at_ += uint64_t(widths_.first_bits()) + uint64_t(key - first - 1) * widths_.change_bits();

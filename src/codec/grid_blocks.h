@@ -31,7 +31,7 @@ struct Vector {
 };
 
 // The grid step of a block: the track's, doubled `coarsening` times.
-double block_step(double track_step, int coarsening);
+double block_step(double track_step, int coarsening);  // coarsening in [0, 3]
 
 // Where the parts of one track are, from its header.
 struct Layout {
@@ -91,7 +91,11 @@ struct BlockWidths {
 class Reader {
  public:
   Reader(const TrackView& view, const Layout& layout, size_t anchor_index);
+  // From the start of `block`, at payload bit `block_at` (where a previous decode found it).
+  Reader(const TrackView& view, const Layout& layout, uint32_t block, uint64_t block_at);
   uint32_t key() const { return key_; }
+  // Where the block of the last value next() returned starts.
+  uint64_t block_at() const { return block_at_; }
   // The grid step of the block of the last value next() returned.
   double step() const { return block_step(l_.step, widths_.coarsening); }
   // The value of key() on its block's grid (then moves to the next key).

@@ -58,7 +58,8 @@ Vec3d read_value(const TrackView& view, uint32_t key) {
 
 }  // namespace
 
-VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind) {
+VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind,
+                            const VectorSegment* previous) {
   switch (view.header.kind) {
     case TrackKind::bind:
       return constant_vector_segment(bind);
@@ -69,7 +70,7 @@ VectorSegment decode_vector(const TrackView& view, uint32_t frame, Vec3d bind) {
       break;
   }
   const uint32_t key = segment_key(view.frames, frame);
-  if (view.codec == Codec::velocity_chained) return decode_chained_vector_key(view, key);
+  if (view.codec == Codec::velocity_chained) return decode_chained_vector_key(view, key, previous);
   VectorSegment s;
   s.key = key;
   s.frame0 = view.frames[key];

@@ -161,21 +161,27 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
   if (anchor_key % kChainedBlockKeys != 0)
     throw Error("decode: velocity-chained track: anchor key " + std::to_string(anchor_key) +
                 " does not start a block");
-  grid::Reader reader(view, l, anchor_index);
+  const bool resume = previous && previous->key >= anchor_key && previous->key < key;
+  // Resuming, the reader starts at the cached segment's block (if known) instead of the anchor's.
+  grid::Reader reader = resume && previous->block_bit > 0
+                            ? grid::Reader(view, l, previous->key / kChainedBlockKeys, previous->block_bit)
+                            : grid::Reader(view, l, anchor_index);
   RotationSegment segment;
-  if (previous && previous->key >= anchor_key && previous->key < key) {
-    // Resume from the cached segment: its pose ends where the next key starts, and
-    // its grid velocity is what the next key's change is counted from.
+  if (resume) {
+    // The cached segment's pose ends where the next key starts, and its grid
+    // velocity is what the next key's change is counted from.
     reader.seek(previous->key + 1, {previous->v0.x, previous->v0.y, previous->v0.z});
     segment = *previous;
   } else {
     const Vector g = reader.next();
     segment = segment_from(view, anchor_key, g, reader.step(), read_anchor_pose(view, l, anchor_index));
+    segment.block_bit = reader.block_at();
   }
   while (segment.key < key) {
     const uint32_t k = reader.key();
     const Vector g = reader.next();
     segment = segment_from(view, k, g, reader.step(), chain_end(segment));
+    segment.block_bit = reader.block_at();
   }
   return segment;
 }

@@ -128,6 +128,8 @@ void Context::State::invalidate() {
     fill(f1 + joints, padded - joints, kNever);
   }
   for (RotationSegment& seg : rotation_segments) seg = RotationSegment{};
+  for (auto* segments : {&translation_segments, &scale_segments})
+    for (VectorSegment& seg : *segments) seg = VectorSegment{};
   fresh_rotation = fresh_translation = fresh_scale = FreshFrames{};
 }
 
@@ -141,10 +143,14 @@ void Context::State::prepare(double time) {
     write_rotation(*this, j, cached);
   });
   refresh_channel(*this, fresh_translation, translation.frame0, translation.frame1, frame, [&](size_t j) {
-    write_vector(translation, j, fetch_vector(views.translation[j], bind[j].translation, pos.frame));
+    VectorSegment& cached = translation_segments[j];
+    cached = fetch_vector(views.translation[j], bind[j].translation, pos.frame, &cached);
+    write_vector(translation, j, cached);
   });
   refresh_channel(*this, fresh_scale, scale.frame0, scale.frame1, frame, [&](size_t j) {
-    write_vector(scale, j, fetch_vector(views.scale[j], bind[j].scale, pos.frame));
+    VectorSegment& cached = scale_segments[j];
+    cached = fetch_vector(views.scale[j], bind[j].scale, pos.frame, &cached);
+    write_vector(scale, j, cached);
   });
   args.frame = frame;
   args.frac = float(pos.frac);
@@ -220,6 +226,8 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
   a.count = s.joints;
 
   s.rotation_segments.resize(s.joints);
+  s.translation_segments.resize(s.joints);
+  s.scale_segments.resize(s.joints);
   s.stale_lanes.resize(s.padded);
   s.invalidate();
 }

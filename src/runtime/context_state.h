@@ -65,8 +65,10 @@ struct Context::State {
 
   runtime::TrackViews views;  // validated once, at construction
   runtime::FreshFrames fresh_rotation, fresh_translation, fresh_scale;
-  std::vector<RotationSegment> rotation_segments;  // per joint, for the chained codec's decoder
-  std::vector<uint32_t> stale_lanes;               // scratch of find_stale
+  // Per joint, the last segment of each track, for the chained codec's decoder.
+  std::vector<RotationSegment> rotation_segments;
+  std::vector<VectorSegment> translation_segments, scale_segments;
+  std::vector<uint32_t> stale_lanes;  // scratch of find_stale
 
   // Refreshes every stale lane for `frame` and sets args.frame/frac.
   void prepare(double time);

@@ -102,9 +102,11 @@ RotationSegment fetch_rotation(const codec::TrackView& view, const Quatd& bind, 
   return animated_rotation(view, frame, cached);
 }
 
-VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame) {
+VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame,
+                           const VectorSegment* cached) {
   if (view.header.kind == TrackKind::bind) return constant_vector(bind);
-  VectorSegment s = codec::decode_vector(view, frame, bind);
+  const bool earlier = cached && cached->frame1 != kForever && cached->frame1 > cached->frame0;
+  VectorSegment s = codec::decode_vector(view, frame, bind, earlier ? cached : nullptr);
   if (view.header.kind == TrackKind::constant || s.frame1 == kForever) s = constant_vector(s.value);
   return s;
 }
@@ -117,12 +119,12 @@ RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint3
 
 VectorSegment fetch_translation(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
   const codec::TrackView view = codec::track_view(clip, codec::TrackType::translation, joint);
-  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).translation, frame);
+  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).translation, frame, nullptr);
 }
 
 VectorSegment fetch_scale(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
   const codec::TrackView view = codec::track_view(clip, codec::TrackType::scale, joint);
-  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).scale, frame);
+  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).scale, frame, nullptr);
 }
 
 void check_clip_shape(const CompressedClip& clip) {

@@ -29,7 +29,9 @@ TrackViews validated_track_views(const CompressedClip& clip);
 // velocity_chained decoder starts from it instead of from an anchor.
 RotationSegment fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame,
                                const RotationSegment* cached);
-VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame);
+// (`cached`: the joint's previous segment on this track, or null, as for rotations.)
+VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame,
+                           const VectorSegment* cached);
 
 // The same on a clip, validating the track on every call (the reference sampler).
 RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame,
