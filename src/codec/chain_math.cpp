@@ -47,6 +47,15 @@ RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1,
   return seg;
 }
 
+Quatd chain_step(Quatd q, Vec3d v) {
+  // With x = θ/2: sin(x)/θ = ½·(1 + x²·S(x²)) and cos(x) = 1 + x²·C(x²), θ² = |v|²;
+  // no square root and no division but the one of normalize.
+  const double x2 = (v.x * v.x + v.y * v.y + v.z * v.z) * 0.25;
+  const double k = 0.5 * (1.0 + x2 * series(kSin, x2));
+  const double c = 1.0 + x2 * series(kCos, x2);
+  return normalize(q * Quatd{v.x * k, v.y * k, v.z * k, c});
+}
+
 Quatd chain_end(const RotationSegment& segment) {
   const double span = segment.frame1 > segment.frame0 ? double(segment.frame1 - segment.frame0) : 0.0;
   double s = 0, c = 1;

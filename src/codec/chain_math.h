@@ -28,4 +28,9 @@ RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1,
 // The pose a velocity segment reaches at frame1: normalize(q ⊗ quat(axis, speed·span)).
 Quatd chain_end(const RotationSegment& segment);
 
+// The chained codec's step from one key's pose to the next: normalize(q ⊗ exp(v))
+// for the rotation vector v of the segment (|v| <= π), by the same series. Encoder
+// and decoder both chain with this.
+Quatd chain_step(Quatd q, Vec3d v);
+
 }  // namespace vela::codec

@@ -79,14 +79,14 @@ Chain run_chain(const RotationTrackInput& in, const std::vector<uint32_t>& ancho
   for (uint32_t k = 0; k < records; ++k) {
     if (next_anchor < anchors.size() && anchors[next_anchor] == k) pose = anchor_poses[next_anchor++];
     chain.poses[k] = pose;
-    Vec3d axis, vector;
+    Vec3d axis;
     double angle = 0;
     fit(pose, in.samples[in.frames[k + 1]], axis, angle);
     const double step =
         grid::block_step(track_step, grid::coarsening_of(in.block_coarsening, k / kChainedBlockKeys));
-    chain.velocities[k] = to_grid(axis, angle, step);
-    split_velocity(chain.velocities[k], step, vector, axis, angle);
-    pose = chain_end(velocity_segment(k, in.frames[k], in.frames[k + 1], pose, axis, angle));
+    const Vector& g = chain.velocities[k] = to_grid(axis, angle, step);
+    // What the decoder will chain with (grid_vector below).
+    pose = chain_step(pose, {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step});
   }
   return chain;
 }
@@ -96,13 +96,19 @@ Quatd read_anchor_pose(const TrackView& view, const grid::Layout& l, size_t anch
                                       view.header.bits[0]);
 }
 
-RotationSegment segment_from(const TrackView& view, uint32_t key, const Vector& g, double step, Quatd pose) {
-  Vec3d vector, axis;
-  double angle = 0;
-  split_velocity(g, step, vector, axis, angle);
-  if (!(angle <= kLargestAngle))
+// The velocity of `key` in radians; throws if it turns by more than half a turn.
+Vec3d grid_vector(const Vector& g, double step, uint32_t key) {
+  const Vec3d v{double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
+  const double angle2 = v.x * v.x + v.y * v.y + v.z * v.z;
+  if (!(angle2 <= kLargestAngle * kLargestAngle))
     throw Error("decode: velocity-chained track: key " + std::to_string(key) + " turns by " +
-                std::to_string(angle) + " rad, more than half a turn");
+                std::to_string(std::sqrt(angle2)) + " rad, more than half a turn");
+  return v;
+}
+
+RotationSegment segment_from(const TrackView& view, uint32_t key, Vec3d vector, Quatd pose) {
+  const double angle = std::sqrt(vector.x * vector.x + vector.y * vector.y + vector.z * vector.z);
+  const Vec3d axis = angle > 0 ? Vec3d{vector.x / angle, vector.y / angle, vector.z / angle} : Vec3d{1, 0, 0};
   RotationSegment s = velocity_segment(key, view.frames[key], view.frames[key + 1], pose, axis, angle);
   s.v0 = vector;  // the grid velocity, from which the next key's change is counted
   return s;
@@ -166,23 +172,31 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
   grid::Reader reader = resume && previous->block_bit > 0
                             ? grid::Reader(view, l, previous->key / kChainedBlockKeys, previous->block_bit)
                             : grid::Reader(view, l, anchor_index);
-  RotationSegment segment;
+  // The pose and grid velocity of key `at`, carried forward key by key; only the
+  // wanted key becomes a whole segment.
+  uint32_t at = 0;
+  Quatd pose;
+  Vec3d vector;
   if (resume) {
     // The cached segment's pose ends where the next key starts, and its grid
     // velocity is what the next key's change is counted from.
     reader.seek(previous->key + 1, {previous->v0.x, previous->v0.y, previous->v0.z});
-    segment = *previous;
+    at = previous->key;
+    pose = previous->q;
+    vector = previous->v0;
   } else {
-    const Vector g = reader.next();
-    segment = segment_from(view, anchor_key, g, reader.step(), read_anchor_pose(view, l, anchor_index));
-    segment.block_bit = reader.block_at();
+    at = anchor_key;
+    pose = read_anchor_pose(view, l, anchor_index);
+    const Vector g = reader.next();  // (before step(): next() may enter a block on another grid)
+    vector = grid_vector(g, reader.step(), anchor_key);
   }
-  while (segment.key < key) {
-    const uint32_t k = reader.key();
+  while (at < key) {
+    pose = chain_step(pose, vector);
     const Vector g = reader.next();
-    segment = segment_from(view, k, g, reader.step(), chain_end(segment));
-    segment.block_bit = reader.block_at();
+    vector = grid_vector(g, reader.step(), ++at);
   }
+  RotationSegment segment = segment_from(view, key, vector, pose);
+  segment.block_bit = reader.block_at();
   return segment;
 }
 

@@ -10,10 +10,16 @@
 
 namespace vela::quant::detail {
 
+[[noreturn]] [[gnu::noinline, gnu::cold]] inline void fail_bits(const char* function, int bits, int min_bits,
+                                                                int max_bits) {
+  throw Error(std::string("vela::quant::") + function + ": bits = " + std::to_string(bits) + " is outside [" +
+              std::to_string(min_bits) + ", " + std::to_string(max_bits) + "]");
+}
+
+// (The check sits on every decode of a key: its failure path is kept out of line.)
 inline void check_bits(const char* function, int bits, int min_bits, int max_bits) {
-  if (bits < min_bits || bits > max_bits)
-    throw Error(std::string("vela::quant::") + function + ": bits = " + std::to_string(bits) +
-                " is outside [" + std::to_string(min_bits) + ", " + std::to_string(max_bits) + "]");
+  if (bits < min_bits || bits > max_bits) [[unlikely]]
+    fail_bits(function, bits, min_bits, max_bits);
 }
 
 inline void check_finite(const char* function, double x) {
