@@ -73,9 +73,12 @@ uint64_t check_round_trip(const CompressedClip& clip) {
       throw Error("demo: the saved and reloaded clip does not sample identically (sample " +
                   std::to_string(i) + ")");
   }
-  std::printf("\nfile: saved %llu B, loaded back, samples bit-identical at all %u source samples\n",
-              (unsigned long long)bytes, clip.num_samples);
   return bytes;
+}
+
+void print_round_trip(const CompressedClip& clip, uint64_t file_bytes) {
+  std::printf("\nfile: saved %llu B, loaded back, samples bit-identical at all %u source samples\n",
+              (unsigned long long)file_bytes, clip.num_samples);
 }
 
 bool print_validation(const CompressedClip& clip, const RawClip& source) {
@@ -125,6 +128,7 @@ int run_demo(Args& args) {
   const CompressResult result = compress(source, CompressSettings{});
   const uint64_t file_bytes = check_round_trip(result.clip);
   print_compression(source, result, file_bytes);
+  print_round_trip(result.clip, file_bytes);
   const bool valid = print_validation(result.clip, source);
   print_speed(result.clip);
   std::printf("\ndefault ISA here: %s\n", isa_name(default_isa()));
