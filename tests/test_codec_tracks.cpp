@@ -42,6 +42,23 @@ std::vector<uint32_t> every_nth(uint32_t samples, uint32_t n) {
 
 bool same_bits(Quatd a, Quatd b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// Decodes every key of a chained track by a seek from its anchor and from the key
+// before; both must be the encoder's chain bit for bit. Returns the segments.
+std::vector<RotationSegment> decode_both_ways(const codec::TrackView& view,
+                                              const std::vector<Quatd>& encoder_poses) {
+  std::vector<RotationSegment> segments;
+  for (uint32_t k = 0; k + 1 < view.frames.size(); ++k) {
+    const RotationSegment seeked = codec::decode_velocity_chained_key(view, k, nullptr);
+    const RotationSegment chained =
+        codec::decode_velocity_chained_key(view, k, k > 0 ? &segments.back() : nullptr);
+    EXPECT_TRUE(same_bits(seeked.q, encoder_poses[k])) << "key " << k;
+    EXPECT_TRUE(same_bits(chained.q, encoder_poses[k])) << "key " << k;
+    EXPECT_EQ(seeked.speed, chained.speed) << "key " << k;
+    segments.push_back(chained);
+  }
+  return segments;
+}
+
 uint64_t velocity_chained_bits(const codec::EncodedTrack& track) {
   return track_payload_bits(Codec::velocity_chained, true, track.header, track.const_bytes());
 }
@@ -67,15 +84,7 @@ TEST(CodecTracks, ChainedDecodeIsTheEncodersChainBitForBit) {
   ASSERT_EQ(encoder_poses.size(), frames.size() - 1);
   ASSERT_GT(track.anchors.size(), 5u);
   const codec::TrackView view = track.view(samples, Codec::velocity_chained);
-  RotationSegment previous;
-  for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
-    const RotationSegment seeked = codec::decode_velocity_chained_key(view, k, nullptr);
-    const RotationSegment chained = codec::decode_velocity_chained_key(view, k, k > 0 ? &previous : nullptr);
-    EXPECT_TRUE(same_bits(seeked.q, encoder_poses[k])) << "key " << k;
-    EXPECT_TRUE(same_bits(chained.q, encoder_poses[k])) << "key " << k;
-    EXPECT_EQ(seeked.speed, chained.speed);
-    previous = chained;
-  }
+  decode_both_ways(view, encoder_poses);
 }
 
 // Blocks on grids of different coarseness: every key, whether reached by a seek
@@ -94,18 +103,13 @@ TEST(CodecTracks, ChainedBlocksOnCoarserGridsDecodeLikeTheEncoder) {
   ASSERT_EQ(track.bits.bit_size(), velocity_chained_bits(track));
   const codec::TrackView view = track.view(samples, Codec::velocity_chained);
   EXPECT_EQ(codec::velocity_chained_problem(view), "");
-  RotationSegment previous;
-  for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
-    const RotationSegment seeked = codec::decode_velocity_chained_key(view, k, nullptr);
-    const RotationSegment chained = codec::decode_velocity_chained_key(view, k, k > 0 ? &previous : nullptr);
-    ASSERT_TRUE(same_bits(seeked.q, encoder_poses[k])) << "key " << k;
-    ASSERT_TRUE(same_bits(chained.q, encoder_poses[k])) << "key " << k;
-    ASSERT_EQ(seeked.speed, chained.speed) << "key " << k;
+  const std::vector<RotationSegment> segments = decode_both_ways(view, encoder_poses);
+  for (uint32_t k = 0; k < segments.size(); ++k) {
     // The pose the key's velocity reaches is the source within its grid's rounding.
     const double step = std::ldexp(1.0, coarsening[k / codec::kChainedBlockKeys] - 14);
-    EXPECT_LE(angle_between(codec::chain_end(chained), q[frames[k + 1]]), std::sqrt(3.0) * step / 2 + 1e-12)
+    EXPECT_LE(angle_between(codec::chain_end(segments[k]), q[frames[k + 1]]),
+              std::sqrt(3.0) * step / 2 + 1e-12)
         << "key " << k;
-    previous = chained;
   }
   // The same track on the track's own grid everywhere is larger.
   in.block_coarsening = {};

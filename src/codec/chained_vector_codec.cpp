@@ -71,31 +71,17 @@ EncodedTrack encode_chained_vector_track(const VectorTrackInput& in) {
   quant::BitWriter blocks;
   const std::vector<uint64_t> starts =
       grid::write_blocks(blocks, displacements, in.block_coarsening, anchors, step);
-  const int offset_bits = std::bit_width(starts.back());
   int value_bits = 0;
   for (const Vector& a : anchor_values)
     for (int c = 0; c < 3; ++c) value_bits = std::max(value_bits, signed_bits(a.n[c]));
 
-  EncodedTrack track;
-  for (size_t i = 0; i < anchors.size(); ++i) {
+  const auto write_position = [&](quant::BitWriter& out, size_t i) {
     for (int c = 0; c < 3; ++c)
       if (value_bits > 0)
-        track.bits.write(uint64_t(anchor_values[i].n[c] + (int64_t(1) << (value_bits - 1))), value_bits);
-    if (offset_bits > 0) track.bits.write(starts[anchors[i] / kChainedBlockKeys], offset_bits);
-  }
-  grid::append(track.bits, blocks);
-  track.frames.assign(in.frames.begin(), in.frames.end());
-  track.anchors = anchors;
-  TrackHeader& h = track.header;
-  h.kind = TrackKind::animated;
-  h.bits[0] = uint8_t(value_bits);
-  h.bits[1] = uint8_t(bits);
-  h.bits[2] = uint8_t(offset_bits);
-  h.key_bits = 0;
-  h.num_keys = uint32_t(n);
-  h.num_params = 0;
-  h.num_anchors = uint32_t(anchors.size());
-  return track;
+        out.write(uint64_t(anchor_values[i].n[c] + (int64_t(1) << (value_bits - 1))), value_bits);
+  };
+  return grid::assemble_track(in.frames, anchors, write_position, blocks, starts, uint8_t(value_bits),
+                              uint8_t(bits));
 }
 
 namespace {

@@ -170,12 +170,33 @@ uint64_t track_bits(const Layout& l, std::span<const uint8_t> payload) {
   return at - l.anchors_at;
 }
 
-void append(quant::BitWriter& out, const quant::BitWriter& bits) {
-  const quant::BitReader reader(bits.bytes());
-  for (uint64_t at = 0; at < bits.bit_size(); at += 32) {
-    const int chunk = int(std::min<uint64_t>(32, bits.bit_size() - at));
-    out.write(reader.read(at, chunk), chunk);
+EncodedTrack assemble_track(std::span<const uint32_t> frames, std::span<const uint32_t> anchors,
+                            const std::function<void(quant::BitWriter&, size_t)>& write_anchor_value,
+                            const quant::BitWriter& blocks, std::span<const uint64_t> starts, uint8_t bits0,
+                            uint8_t bits1) {
+  const int offset_bits = std::bit_width(starts.back());
+  EncodedTrack track;
+  for (size_t i = 0; i < anchors.size(); ++i) {
+    write_anchor_value(track.bits, i);
+    if (offset_bits > 0) track.bits.write(starts[anchors[i] / kChainedBlockKeys], offset_bits);
   }
+  const quant::BitReader reader(blocks.bytes());
+  for (uint64_t at = 0; at < blocks.bit_size(); at += 32) {
+    const int chunk = int(std::min<uint64_t>(32, blocks.bit_size() - at));
+    track.bits.write(reader.read(at, chunk), chunk);
+  }
+  track.frames.assign(frames.begin(), frames.end());
+  track.anchors.assign(anchors.begin(), anchors.end());
+  TrackHeader& h = track.header;
+  h.kind = TrackKind::animated;
+  h.bits[0] = bits0;
+  h.bits[1] = bits1;
+  h.bits[2] = uint8_t(offset_bits);
+  h.key_bits = 0;  // keys have no fixed size: the blocks' widths say
+  h.num_keys = uint32_t(frames.size());
+  h.num_params = 0;
+  h.num_anchors = uint32_t(anchors.size());
+  return track;
 }
 
 Reader::Reader(const TrackView& view, const Layout& layout, size_t anchor_index)

@@ -72,8 +72,14 @@ std::vector<uint64_t> write_blocks(quant::BitWriter& out, std::span<const Vector
 // kInvalidTrackBits if its blocks do not fit.
 uint64_t track_bits(const Layout& l, std::span<const uint8_t> payload);
 
-// Appends every bit of `bits` to `out`.
-void append(quant::BitWriter& out, const quant::BitWriter& bits);
+// An animated track from its parts: each anchor's value (written by
+// `write_anchor_value(out, anchor index)`) and its block's offset, then the blocks
+// (`starts` as write_blocks returned them). Sets the header: bits[0], bits[1] as
+// given, bits[2] the offset width, no fixed key size, no params.
+EncodedTrack assemble_track(std::span<const uint32_t> frames, std::span<const uint32_t> anchors,
+                            const std::function<void(quant::BitWriter&, size_t)>& write_anchor_value,
+                            const quant::BitWriter& blocks, std::span<const uint64_t> starts, uint8_t bits0,
+                            uint8_t bits1);
 
 // A block's header.
 struct BlockWidths {

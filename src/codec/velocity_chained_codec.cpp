@@ -117,7 +117,6 @@ RotationSegment segment_from(const TrackView& view, uint32_t key, Vec3d vector, 
 }  // namespace
 
 EncodedTrack encode_velocity_chained_track(const RotationTrackInput& in, std::vector<Quatd>* chain_poses) {
-  const size_t n = in.frames.size();
   const FieldBits& bits = in.bits;
   const std::vector<uint32_t> anchors = grid::choose_anchors(in.frames, in.anchor_keys, in.anchor_frames);
   std::vector<uint64_t> anchor_codes(anchors.size());
@@ -131,27 +130,11 @@ EncodedTrack encode_velocity_chained_track(const RotationTrackInput& in, std::ve
   quant::BitWriter blocks;
   const std::vector<uint64_t> starts =
       grid::write_blocks(blocks, chain.velocities, in.block_coarsening, anchors, step);
-  const int offset_bits = std::bit_width(starts.back());
-
-  EncodedTrack track;
-  for (size_t i = 0; i < anchors.size(); ++i) {
-    track.bits.write(anchor_codes[i], pose_bits(bits));
-    if (offset_bits > 0) track.bits.write(starts[anchors[i] / kChainedBlockKeys], offset_bits);
-  }
-  grid::append(track.bits, blocks);
-  track.frames.assign(in.frames.begin(), in.frames.end());
-  track.anchors = anchors;
-  TrackHeader& h = track.header;
-  h.kind = TrackKind::animated;
-  h.bits[0] = bits.b[0];
-  h.bits[1] = bits.b[1];
-  h.bits[2] = uint8_t(offset_bits);
-  h.key_bits = 0;  // keys have no fixed size: the blocks' widths say
-  h.num_keys = uint32_t(n);
-  h.num_params = 0;
-  h.num_anchors = uint32_t(anchors.size());
+  const auto write_pose = [&](quant::BitWriter& out, size_t i) {
+    out.write(anchor_codes[i], pose_bits(bits));
+  };
   if (chain_poses) *chain_poses = chain.poses;
-  return track;
+  return grid::assemble_track(in.frames, anchors, write_pose, blocks, starts, bits.b[0], bits.b[1]);
 }
 
 RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
