@@ -218,12 +218,25 @@ Reader::Reader(const TrackView& view, const Layout& layout, uint32_t block, uint
 Vector Reader::next() {
   if (key_ == block_end()) enter_next_block();
   const bool absolute = key_ == block_ * kChainedBlockKeys && widths_.fresh;
-  for (int c = 0; c < 3; ++c) {
-    const int width = widths_.width(absolute, c);
-    const int64_t value = read_signed(in_, at_, width);
-    current_.n[c] = absolute ? value : current_.n[c] + value;
-    at_ += uint64_t(width);
+  const int widths[3] = {widths_.width(absolute, 0), widths_.width(absolute, 1), widths_.width(absolute, 2)};
+  const int total = widths[0] + widths[1] + widths[2];
+  int64_t values[3];
+  if (total <= 56) {  // the usual case: one read for the three fields
+    uint64_t packed = in_.read(at_, total);
+    for (int c = 0; c < 3; ++c) {
+      const int w = widths[c];
+      values[c] = w == 0 ? 0 : int64_t(packed & ((uint64_t(1) << w) - 1)) - (int64_t(1) << (w - 1));
+      packed >>= w;
+    }
+  } else {
+    uint64_t at = at_;
+    for (int c = 0; c < 3; ++c) {
+      values[c] = read_signed(in_, at, widths[c]);
+      at += uint64_t(widths[c]);
+    }
   }
+  for (int c = 0; c < 3; ++c) current_.n[c] = absolute ? values[c] : current_.n[c] + values[c];
+  at_ += uint64_t(total);
   ++key_;
   return current_;
 }
