@@ -111,6 +111,17 @@ TEST(CodecTracks, ChainedBlocksOnCoarserGridsDecodeLikeTheEncoder) {
               std::sqrt(3.0) * step / 2 + 1e-12)
         << "key " << k;
   }
+  // Resuming from a segment several blocks back (inside the anchor's span), or from a
+  // blank or foreign segment (ignored), gives the same key as a seek.
+  RotationSegment blank;
+  for (const uint32_t from : {0u, 3u, 17u, 40u, 63u})
+    for (const uint32_t to : {from + 1, from + 16, from + 33, 63u}) {
+      if (to <= from || to >= 64) continue;
+      const RotationSegment resumed = codec::decode_velocity_chained_key(view, to, &segments[from]);
+      EXPECT_TRUE(same_bits(resumed.q, encoder_poses[to])) << from << " -> " << to;
+      EXPECT_EQ(resumed.speed, segments[to].speed) << from << " -> " << to;
+    }
+  EXPECT_TRUE(same_bits(codec::decode_velocity_chained_key(view, 20, &blank).q, encoder_poses[20]));
   // The same track on the track's own grid everywhere is larger.
   in.block_coarsening = {};
   EXPECT_GT(codec::encode_rotation_track(Codec::velocity_chained, in).bits.bit_size(), track.bits.bit_size());
@@ -243,9 +254,18 @@ TEST(CodecTracks, ChainedVectorTracksReachTheSourceAtEveryKey) {
   ASSERT_GT(track.anchors.size(), 3u);
   const codec::TrackView view = track.view(samples, Codec::velocity_chained);
   EXPECT_EQ(codec::chained_vector_problem(view), "");
+  VectorSegment previous;
   for (uint32_t k = 0; k + 1 < frames.size(); ++k) {
     const VectorSegment s = codec::decode_vector(view, frames[k], {9, 9, 9});
     ASSERT_EQ(s.frame0, frames[k]);
+    // Resumed from a segment up to 20 keys back (across blocks; from another anchor's
+    // span it starts at the anchor instead), the same bits.
+    if (k > 0) {
+      const VectorSegment resumed = codec::decode_vector(view, frames[k], {9, 9, 9}, &previous);
+      ASSERT_EQ(std::memcmp(&resumed.value, &s.value, sizeof s.value), 0) << "key " << k;
+      ASSERT_EQ(std::memcmp(&resumed.displacement, &s.displacement, sizeof s.value), 0) << "key " << k;
+    }
+    if (k % 20 == 0) previous = s;
     const double step = std::ldexp(1.0, coarsening[std::min<size_t>(k / 16, coarsening.size() - 1)] - 12);
     const Vec3d end = evaluate_vector(s, double(s.frame1 - s.frame0));
     EXPECT_LE(distance(end, v[frames[k + 1]]), std::sqrt(3.0) * step / 2 * (1 + 1e-9)) << "key " << k;

@@ -26,7 +26,7 @@ struct RotationSegment {
                            // key's grid velocity, which its decoder continues from)
   Vec3d delta;             // expmap: change of the rotation vector per frame
   Quatd q1;                // keyframe: pose at frame1 (aligned with q)
-  uint64_t block_bit = 0;  // velocity_chained: where the block of `key` starts (0: not known)
+  uint64_t block_bit = 0;  // velocity_chained: 1 + where the block of `key` starts (0: not known)
 };
 
 struct VectorSegment {  // translations and scales
@@ -38,7 +38,7 @@ struct VectorSegment {  // translations and scales
   // velocity_chained: value at frame1 − value, exactly as the decoder adds it (the
   // next key starts there; velocity is this over frame1 − frame0, rounded).
   Vec3d displacement;
-  uint64_t block_bit = 0;  // velocity_chained: where the block of `key` starts (0: not known)
+  uint64_t block_bit = 0;  // velocity_chained: 1 + where the block of `key` starts (0: not known)
 };
 
 // The exact motion models in double precision: the reference every runtime path

@@ -20,12 +20,13 @@ void chain_sincos(double x, double& s, double& c);
 
 // The segment [frame0, frame1) starting at pose q and turning by `angle` (radians,
 // in [0, π]) about the unit `axis` (in q's local frame) by frame1. Its end pose
-// (q1) is left unset: only the chained codec needs it, to start the next segment,
-// and it computes it with chain_end when it does.
+// (q1) is left unset: only the chained codec needs one, to start the next segment,
+// and it steps there with chain_step.
 RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis,
                                  double angle);
 
-// The pose a velocity segment reaches at frame1: normalize(q ⊗ quat(axis, speed·span)).
+// The pose a velocity segment reaches at frame1: normalize(q ⊗ quat(axis, speed·span))
+// (for tests and tools; the chained codec itself chains with chain_step).
 Quatd chain_end(const RotationSegment& segment);
 
 // The chained codec's step from one key's pose to the next: normalize(q ⊗ exp(v))

@@ -114,11 +114,10 @@ VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, con
   if (*it % kChainedBlockKeys != 0)
     throw Error("decode: velocity-chained track: anchor key " + std::to_string(*it) +
                 " does not start a block");
-  if (previous && previous->key == key) return *previous;
-  const bool resume = previous && previous->key >= *it && previous->key < key;
-  grid::Reader reader = resume && previous->block_bit > 0
-                            ? grid::Reader(view, l, previous->key / kChainedBlockKeys, previous->block_bit)
-                            : grid::Reader(view, l, anchor_index);
+  const bool own = previous && grid::is_track_segment(view, *previous);
+  if (own && previous->key == key) return *previous;
+  const bool resume = own && previous->key >= *it && previous->key < key;
+  grid::Reader reader = grid::reader_from(view, l, anchor_index, resume ? previous : nullptr);
   Vec3d value;
   if (resume) {
     // Continue from the cached segment: the next key starts where it ends, and its
@@ -140,7 +139,7 @@ VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, con
   s.frame1 = view.frames[key + 1];
   s.value = value;
   s.displacement = displacement(g, reader.step());
-  s.block_bit = reader.block_at();
+  s.block_bit = reader.block_at() + 1;
   s.velocity = s.displacement * (1.0 / double(s.frame1 - s.frame0));
   return s;
 }

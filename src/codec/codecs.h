@@ -60,7 +60,8 @@ EncodedTrack encode_bind_track();
 RotationSegment decode_velocity_key(const TrackView& view, uint32_t key);
 RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
                                             const RotationSegment* previous);
-// velocity_chained: keys per block of velocities (velocity_chained_codec.cpp).
+// velocity_chained: keys per block of velocities (grid_blocks.h), and the largest
+// per-block coarsening of the grid (in doublings).
 inline constexpr uint32_t kChainedBlockKeys = 16;
 inline constexpr uint8_t kMaxBlockCoarsening = 3;
 // The bits of an animated velocity_chained track (its blocks' widths are in

@@ -35,6 +35,9 @@ BlockWidths read_widths(const quant::BitReader& in, uint64_t at) {
 }
 
 void write_widths(quant::BitWriter& out, const BlockWidths& w) {
+  for (int c = 0; c < 3; ++c)
+    if (w.first[c] > 31 || w.change[c] > 31)
+      throw Error("encode: internal error: a velocity-chained field needs more than 31 bits");
   out.write(w.fresh ? 1 : 0, 1);
   out.write(w.coarsening, kCoarseningBits);
   uint64_t packed = 0;

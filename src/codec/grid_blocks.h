@@ -1,6 +1,7 @@
 // Internal: the storage the velocity-chained codec shares between its rotation and
 // vector tracks. A track keeps one integer 3-vector per key but the last (a
-// velocity or a displacement on a grid of step 2^−bits[1]), in blocks of
+// velocity on a grid of 2^−bits[1] rad, or a displacement on one of 2^(8 − bits[1])
+// units), in blocks of
 // kChainedBlockKeys keys; every value is stored as the change from the key before
 // (a block that starts at an anchor stores its first value as is), each component
 // in the fewest bits that hold the block's changes. A block may use a grid 2^c
@@ -122,6 +123,23 @@ class Reader {
   BlockWidths widths_;
   Vector current_;
 };
+
+// Whether `s` is one of this track's segments (its frames are the track's): only
+// such a cached segment is resumed from (a blank or foreign one is ignored).
+template <class Segment>
+bool is_track_segment(const TrackView& view, const Segment& s) {
+  return size_t(s.key) + 1 < view.frames.size() && s.frame0 == view.frames[s.key] &&
+         s.frame1 == view.frames[s.key + 1];
+}
+
+// A reader from the block of the segment `resume_from` (if not null and its block is
+// known), else from the anchor's block.
+template <class Segment>
+Reader reader_from(const TrackView& view, const Layout& l, size_t anchor_index, const Segment* resume_from) {
+  if (resume_from && resume_from->block_bit > 0)
+    return Reader(view, l, resume_from->key / kChainedBlockKeys, resume_from->block_bit - 1);
+  return Reader(view, l, anchor_index);
+}
 
 // Walks every value of a track: anchors must sit at block starts, point at their
 // blocks, and those blocks be fresh; `visit(key, value, step)` may return a problem.

@@ -7,13 +7,11 @@
 // step 2^−bits[1] radians: v = N · step with integer N. Keys come in blocks of
 // kChainedBlockKeys; every N is stored as the change from the key before (a block
 // that starts at an anchor stores its first N as is), each component in the fewest
-// bits that hold the block's values. Motion is smooth at the sample rates of motion capture, so those changes
-// are much smaller than the velocities themselves: a block of slow or steady
-// motion costs a few bits per key, and only the blocks that need it pay for a fast
-// or jerky one. Full poses (smallest three) are stored for anchor keys — key 0,
-// then block starts at least every anchor_keys keys and every anchor_frames frames
-// — each with the offset of its block, so a seek replays at most the keys since
-// the anchor.
+// bits that hold the block's changes. Motion is smooth at the sample rates of motion capture, so those
+// changes are much smaller than the velocities themselves: a block of slow or steady motion costs a few bits
+// per key, and only the blocks that need it pay for a fast or jerky one. Full poses (smallest three) are
+// stored for anchor keys — key 0, then block starts at least every anchor_keys keys and every anchor_frames
+// frames — each with the offset of its block, so a seek replays at most the keys since the anchor.
 //
 // The velocities are stored as grid_blocks.h describes; an anchor's value is its
 // pose (smallest three, 2 + 3·bits[0] bits).
@@ -41,8 +39,7 @@ constexpr double kHalfTurn = 3.14159265358979323846;
 
 grid::Layout layout_of(const TrackHeader& h) { return grid::rotation_layout(h); }
 
-// The velocity a grid vector stands for, split as the segment math wants it. The
-// encoder and the decoder both come through here (IEEE-exact operations only).
+// The velocity a grid vector stands for, split into axis and angle (the loader's check).
 void split_velocity(const Vector& g, double step, Vec3d& vector, Vec3d& axis, double& angle) {
   vector = {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
   angle = std::sqrt(vector.x * vector.x + vector.y * vector.y + vector.z * vector.z);
@@ -141,7 +138,8 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
                                             const RotationSegment* previous) {
   if (view.anchors.empty() || view.anchors[0] != 0)
     throw Error("decode: a velocity_chained track must have an anchor at key 0");
-  if (previous && previous->key == key) return *previous;
+  const bool own = previous && grid::is_track_segment(view, *previous);
+  if (own && previous->key == key) return *previous;
   const grid::Layout l = layout_of(view.header);
   // The anchor at or before `key`.
   const auto it = std::upper_bound(view.anchors.begin(), view.anchors.end(), key) - 1;
@@ -150,11 +148,8 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
   if (anchor_key % kChainedBlockKeys != 0)
     throw Error("decode: velocity-chained track: anchor key " + std::to_string(anchor_key) +
                 " does not start a block");
-  const bool resume = previous && previous->key >= anchor_key && previous->key < key;
-  // Resuming, the reader starts at the cached segment's block (if known) instead of the anchor's.
-  grid::Reader reader = resume && previous->block_bit > 0
-                            ? grid::Reader(view, l, previous->key / kChainedBlockKeys, previous->block_bit)
-                            : grid::Reader(view, l, anchor_index);
+  const bool resume = own && previous->key >= anchor_key && previous->key < key;
+  grid::Reader reader = grid::reader_from(view, l, anchor_index, resume ? previous : nullptr);
   // The pose and grid velocity of key `at`, carried forward key by key; only the
   // wanted key becomes a whole segment.
   uint32_t at = 0;
@@ -179,7 +174,7 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
     vector = grid_vector(g, reader.step(), ++at);
   }
   RotationSegment segment = segment_from(view, key, vector, pose);
-  segment.block_bit = reader.block_at();
+  segment.block_bit = reader.block_at() + 1;
   return segment;
 }
 

@@ -107,8 +107,8 @@ inline const char* track_kind_name(uint32_t kind) {
 
 // How much of each shared array a track uses. Only animated tracks have key
 // frames (a constant's one "key" is its params); payload bits come from the
-// codecs' function, vela::track_payload_bits, which for a velocity-chained
-// rotation reads the block widths in `payload` at h.bit_offset.
+// codecs' function, vela::track_payload_bits, which for an animated
+// velocity-chained track reads the block widths in `payload` at h.bit_offset.
 struct TrackCounts {
   uint64_t keys = 0, params = 0, anchors = 0, bits = 0;
 };

@@ -335,7 +335,7 @@ uint8_t Loader::read_track(ByteReader& in, fmt::TrackSlot slot, fmt::RunningLayo
       h.num_keys = uint32_t(in.varint("key count", clip_.num_samples));
       if (h.num_keys < 2) bad("an animated track has at least 2 keys, not " + std::to_string(h.num_keys));
       // Keys of 0 bits carry nothing: 2 suffice (this also bounds the key frames by the payload).
-      // (velocity-chained rotations have no fixed key size: each block of keys has a header.)
+      // (animated velocity-chained tracks have no fixed key size: each block of keys has a header.)
       if (h.key_bits == 0 && h.num_keys > 2 && !fmt::bits_from_payload(clip_.codec, slot.kind, h))
         bad(std::to_string(h.num_keys) + " keys of 0 bits");
       gap_bits = in.u8("frame gap width");
@@ -355,7 +355,7 @@ uint8_t Loader::read_track(ByteReader& in, fmt::TrackSlot slot, fmt::RunningLayo
   if (needs_anchors) h.num_anchors = uint32_t(in.varint("anchor count", h.num_keys - 1));
   if (needs_anchors && h.num_anchors == 0) bad("an animated velocity-chained track has no anchors");
   const std::span<const uint8_t> payload = payload_bytes();
-  // A velocity-chained rotation's size is read from its blocks, once its start is known.
+  // An animated velocity-chained track's size is read from its blocks, once its start is known.
   const bool sized_by_payload = fmt::bits_from_payload(clip_.codec, slot.kind, h);
   fmt::TrackCounts counts;
   if (sized_by_payload) {
