@@ -1,8 +1,9 @@
 #include "data_dir.h"
 
-#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
+
+#include "vela/readers.h"
 
 namespace vela::testing {
 
@@ -14,16 +15,7 @@ std::string data_dir() {
 bool have_data() { return std::filesystem::is_directory(data_dir()); }
 
 std::vector<std::string> data_files(const std::string& sub, const std::string& suffix) {
-  std::vector<std::string> files;
-  const std::filesystem::path dir = std::filesystem::path(data_dir()) / sub;
-  if (!std::filesystem::is_directory(dir)) return files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-      files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
+  return files_with_suffix((std::filesystem::path(data_dir()) / sub).string(), suffix);
 }
 
 std::string missing_data_message() {

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "data_dir.h"
+#include "text_edits.h"
 #include "vela/error.h"
 #include "vela/readers.h"
 
@@ -21,22 +22,11 @@ bool name_starts_with(const std::string& path, const std::string& prefix) {
   return std::filesystem::path(path).filename().string().rfind(prefix, 0) == 0;
 }
 
+using testing::with;
+
 // The message of the vela::Error that parsing `text` throws ("" if none).
 std::string parse_error(const std::string& text) {
-  try {
-    parse_acl_sjson(text, "t.acl.sjson");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
-
-// Replaces the one occurrence of `from` in `text`.
-std::string with(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << from << " is not unique";
-  return at == std::string::npos ? text : text.replace(at, from.size(), to);
+  return testing::parse_error_of(parse_acl_sjson, text, "t.acl.sjson");
 }
 
 // A small clip using most of the format: comments of both kinds, keys out of

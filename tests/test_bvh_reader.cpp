@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "data_dir.h"
+#include "text_edits.h"
 #include "vela/error.h"
 #include "vela/hierarchy.h"
 #include "vela/readers.h"
@@ -183,21 +184,9 @@ TEST(BvhReader, FrameTimeThatIsNotNearlyWholeIsKept) {
   EXPECT_NEAR(parse_bvh(text, "t.bvh").sample_rate, 100.0 / 3.0, 1e-12);
 }
 
-std::string bvh_error(const std::string& text) {
-  try {
-    parse_bvh(text, "t.bvh");
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing::with;
 
-std::string with(std::string text, const std::string& from, const std::string& to) {
-  const size_t at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  EXPECT_EQ(text.find(from, at + 1), std::string::npos) << from << " is not unique";
-  return at == std::string::npos ? text : text.replace(at, from.size(), to);
-}
+std::string bvh_error(const std::string& text) { return testing::parse_error_of(parse_bvh, text, "t.bvh"); }
 
 TEST(BvhReader, MalformedVariantsNameFileLineAndProblem) {
   struct Case {

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "vela/raw_clip.h"
 
@@ -51,6 +52,10 @@ RawClip parse_bvh(std::string_view text, const std::string& source_name);
 
 // Chooses the reader by extension (.sjson / .bvh); throws vela::Error otherwise.
 RawClip read_clip(const std::string& path);
+
+// The files of folder `dir` whose names end in `suffix` (e.g. ".acl.sjson"), sorted;
+// none if `dir` is not a folder.
+std::vector<std::string> files_with_suffix(const std::string& dir, const std::string& suffix);
 
 // Reads a whole file, rejecting (before reading) anything that is not a regular
 // file or is larger than max_bytes.

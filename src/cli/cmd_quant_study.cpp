@@ -143,25 +143,12 @@ struct ClipSet {
   std::vector<std::string> skipped;  // "file: reason"
 };
 
-std::vector<std::string> files_with_suffix(const std::filesystem::path& dir, const std::string& suffix) {
-  std::vector<std::string> files;
-  std::error_code ec;
-  if (!std::filesystem::is_directory(dir, ec)) return files;
-  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-      files.push_back(entry.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
 // Every animated rotation sample of the clips (every `stride`-th with --clip-stride);
 // files the readers reject (the ACL track lists) are listed as skipped.
 ClipSet load_clip_rotations(const std::filesystem::path& data_dir, uint64_t stride) {
   ClipSet set;
-  std::vector<std::string> files = files_with_suffix(data_dir / "acl", ".acl.sjson");
-  for (std::string& f : files_with_suffix(data_dir / "bvh", ".bvh")) files.push_back(std::move(f));
+  std::vector<std::string> files = files_with_suffix((data_dir / "acl").string(), ".acl.sjson");
+  for (std::string& f : files_with_suffix((data_dir / "bvh").string(), ".bvh")) files.push_back(std::move(f));
   for (const std::string& file : files) {
     RawClip clip;
     try {

@@ -1,5 +1,6 @@
 // read_clip (dispatch by extension), the bounded file reader and the size limits
 // shared by the text readers.
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -65,6 +66,19 @@ RawClip read_clip(const std::string& path) {
   if (ends_with_ignoring_case(path, ".sjson")) return read_acl_sjson(path);
   if (ends_with_ignoring_case(path, ".bvh")) return read_bvh(path);
   throw Error(path + ": unknown clip format: expected a .acl.sjson or .bvh file");
+}
+
+std::vector<std::string> files_with_suffix(const std::string& dir, const std::string& suffix) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) return files;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() >= suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+      files.push_back(entry.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
 }
 
 }  // namespace vela

@@ -8,26 +8,9 @@
 namespace vela::runtime {
 namespace {
 
-RotationSegment constant_rotation(const Quatd& q) {
-  RotationSegment s;
-  s.frame0 = 0;
-  s.frame1 = kForever;
-  s.q = q;
-  s.q1 = q;
-  s.speed = 0;
-  s.v0 = quat_log(q);
-  s.delta = {};
-  return s;
-}
-
-VectorSegment constant_vector(const Vec3d& v) {
-  VectorSegment s;
-  s.frame0 = 0;
-  s.frame1 = kForever;
-  s.value = v;
-  s.velocity = {};
-  return s;
-}
+// Constant and bind values as the codecs build them (frame1 = kForever, no motion).
+RotationSegment constant_rotation(const Quatd& q) { return codec::constant_rotation_segment(q); }
+VectorSegment constant_vector(const Vec3d& v) { return codec::constant_vector_segment(v); }
 
 // Whether `s` is a decoded segment of an animated track (not a constant, nor the
 // blank segment a reset Context holds).
