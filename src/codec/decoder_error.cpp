@@ -44,8 +44,11 @@ void decode_track_samples(const TrackView& view, Vec3d bind, std::span<Vec3d> ou
     return;
   }
   const uint32_t last = uint32_t(out.size()) - 1;
+  VectorSegment segment;
+  const VectorSegment* previous = nullptr;  // the chained codec continues from it
   for (uint32_t key = 0; key + 1 < view.header.num_keys; ++key) {
-    const VectorSegment segment = decode_vector(view, view.frames[key], bind);
+    segment = decode_vector(view, view.frames[key], bind, previous);
+    previous = &segment;
     const uint32_t end =
         key + 2 == view.header.num_keys ? std::min(segment.frame1, last) : segment.frame1 - 1;
     for (uint32_t f = segment.frame0; f <= end && f <= last; ++f)
