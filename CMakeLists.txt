@@ -32,8 +32,12 @@ set(VELA_DEFAULT_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}/../shared/data" CACHE PAT
 add_library(vela_flags INTERFACE)
 # -Wno-restrict: g++ 12 reports impossible overlaps in std::string concatenation
 # (GCC bug 105329) in inlined library code, in tests and sources alike.
+# -fno-semantic-interposition: the library is built position independent, and without
+# it g++ may not inline a global function into its own translation unit (a shared
+# library could replace it), which costs the key decoders a call per small helper.
 target_compile_options(vela_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
-                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict> $<$<BOOL:${VELA_WERROR}>:-Werror>)
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -fno-semantic-interposition>
+                       $<$<BOOL:${VELA_WERROR}>:-Werror>)
 if(VELA_SANITIZE)
   # g++ 12 with -fsanitize=address reports maybe-uninitialized falsely inside the
   # standard library (std::regex, std::function); the Release build keeps the warning.

@@ -3,11 +3,14 @@
 // segment models reach the source at every key, and names round-trip.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <vector>
 
+#include "codec/chain_cursors.h"
 #include "codec/chain_math.h"
 #include "codec/codecs.h"
 #include "vela/compressed_clip.h"
@@ -125,6 +128,63 @@ TEST(CodecTracks, ChainedBlocksOnCoarserGridsDecodeLikeTheEncoder) {
   // The same track on the track's own grid everywhere is larger.
   in.block_coarsening = {};
   EXPECT_GT(codec::encode_rotation_track(Codec::velocity_chained, in).bits.bit_size(), track.bits.bit_size());
+}
+
+// The keys a cursor visits: forward key by key (across blocks and anchors), then
+// jumps forward inside an anchor's span and past anchors, backwards, and the same key
+// twice.
+std::vector<uint32_t> cursor_visits(uint32_t keys) {
+  std::vector<uint32_t> visits;
+  for (uint32_t k = 0; k < keys; ++k) visits.push_back(k);
+  for (const uint32_t k : {3u, 9u, 9u, 40u, 41u, 17u, 0u, 63u, 64u, 5u, 130u, 129u, 131u})
+    if (k < keys) visits.push_back(k);
+  return visits;
+}
+
+// A runtime cursor, whatever order it is moved in, gives every key's segment bit for
+// bit as the encoder's chain and a decode from the anchor.
+TEST(CodecTracks, ChainCursorsDecodeLikeTheEncoderInAnyOrder) {
+  const uint32_t samples = 300;
+  const std::vector<Quatd> q = wavy_track(samples, 11);
+  const std::vector<uint32_t> frames = every_nth(samples, 2);
+  codec::RotationTrackInput in = input_for(q, frames, {{16, 13, 0}});
+  in.anchor_keys = 32;
+  const std::vector<uint8_t> coarsening = {0, 2, 1, 3, 0, 1, 2, 3, 0, 1};
+  in.block_coarsening = coarsening;
+  std::vector<Quatd> encoder_poses;
+  const codec::EncodedTrack track = codec::encode_rotation_track(Codec::velocity_chained, in, &encoder_poses);
+  const codec::TrackView view = track.view(samples, Codec::velocity_chained);
+  ASSERT_GT(track.anchors.size(), 3u);
+  std::optional<codec::RotationChainCursor> cursor;
+  for (const uint32_t k : cursor_visits(uint32_t(frames.size() - 1))) {
+    const RotationSegment s = codec::chained_rotation_segment(view, k, cursor);
+    const RotationSegment seeked = codec::decode_velocity_chained_key(view, k, nullptr);
+    ASSERT_TRUE(same_bits(s.q, encoder_poses[k])) << "key " << k;
+    ASSERT_EQ(s.speed, seeked.speed) << "key " << k;
+    ASSERT_EQ(std::memcmp(&s.axis, &seeked.axis, sizeof s.axis), 0) << "key " << k;
+    ASSERT_EQ(cursor->key, k);
+  }
+  std::optional<codec::RotationChainCursor> past_end;
+  EXPECT_THROW(codec::chained_rotation_segment(view, uint32_t(frames.size() - 1), past_end), Error);
+
+  codec::VectorTrackInput vin;
+  std::vector<Vec3d> v(samples);
+  for (uint32_t s = 0; s < samples; ++s) v[s] = {std::sin(s / 9.0), 0.5 * s, -std::cos(s / 4.0)};
+  vin.samples = v;
+  vin.frames = frames;
+  vin.bits = {{0, 18, 0}};
+  vin.anchor_keys = 32;
+  vin.block_coarsening = coarsening;
+  const codec::EncodedTrack vtrack = codec::encode_chained_vector_track(vin);
+  const codec::TrackView vview = vtrack.view(samples, Codec::velocity_chained);
+  std::optional<codec::VectorChainCursor> vcursor;
+  for (const uint32_t k : cursor_visits(uint32_t(frames.size() - 1))) {
+    const VectorSegment s = codec::chained_vector_segment(vview, k, vcursor);
+    const VectorSegment seeked = codec::decode_vector(vview, frames[k], {0, 0, 0});
+    ASSERT_EQ(std::memcmp(&s.value, &seeked.value, sizeof s.value), 0) << "key " << k;
+    ASSERT_EQ(std::memcmp(&s.displacement, &seeked.displacement, sizeof s.value), 0) << "key " << k;
+    ASSERT_EQ(vcursor->key, k);
+  }
 }
 
 // A half turn per key on a coarse grid: rounding must not push a velocity past π.
@@ -294,6 +354,42 @@ TEST(CodecTracks, ChainSinCosMatchesLibm) {
     EXPECT_NEAR(s, std::sin(x), 4e-16);
     EXPECT_NEAR(c, std::cos(x), 4e-16);
   }
+}
+
+// The chain's arithmetic is part of the file format: a saved velocity_chained clip
+// decodes to its encoder's poses only if chain_step and chain_sincos round exactly as
+// they did when it was written. This pins every bit of 100,000 chained steps (and as
+// many sincos) to the values of format version 2's first implementation (a scalar
+// Horner loop per series): a change of the arithmetic that moves one bit fails here.
+TEST(CodecTracks, ChainArithmeticIsPinnedBitForBit) {
+  uint64_t state = 0x5eed;
+  const auto uniform = [&] {  // splitmix64
+    uint64_t z = (state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    return double((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
+  };
+  uint64_t hash = 1469598103934665603ull;  // FNV-1a over the bytes of every result
+  const auto mix = [&](double d) {
+    const uint64_t bits = std::bit_cast<uint64_t>(d);
+    for (int i = 0; i < 8; ++i) {
+      hash ^= (bits >> (8 * i)) & 255;
+      hash *= 1099511628211ull;
+    }
+  };
+  Quatd q = Quatd::identity();
+  const double largest_component = 3.14159265358979 / 1.7320508075688772;  // |v| <= π
+  for (int i = 0; i < 100000; ++i) {
+    const Vec3d v{(2 * uniform() - 1) * largest_component, (2 * uniform() - 1) * largest_component,
+                  (2 * uniform() - 1) * largest_component};
+    q = codec::chain_step(q, v);
+    for (const double c : {q.x, q.y, q.z, q.w}) mix(c);
+    double s = 0, c = 0;
+    codec::chain_sincos(uniform() * 1.5707963267948966, s, c);
+    mix(s);
+    mix(c);
+  }
+  EXPECT_EQ(hash, 0xcffb2e3664554a8cull);
 }
 
 TEST(CodecNames, RoundTripAndReject) {

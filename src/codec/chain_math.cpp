@@ -16,43 +16,39 @@ constexpr double kCos[10] = {-5.0000000000000000e-01, 4.1666666666666664e-02,  -
                              -1.1470745597729725e-11, 4.7794773323873853e-14,  -1.5619206968586225e-16,
                              4.1103176233121648e-19};
 
-// Σ c[k]·x2^k, k = 0…9, by Horner's rule (plain × and +: -ffp-contract=off keeps
-// them unfused, so every build rounds the same way).
-double series(const double (&c)[10], double x2) {
-  double p = c[9];
-  for (int k = 8; k >= 0; --k) p = p * x2 + c[k];
-  return p;
+// The two series side by side, one in each lane: Σ kSin[k]·x2^k and Σ kCos[k]·x2^k,
+// k = 0…9, by Horner's rule. Each lane does the same plain × then + as a scalar
+// loop would (-ffp-contract=off keeps them unfused), so every build rounds the same
+// way; a pair only halves the instructions.
+using Pair = double __attribute__((vector_size(16)));
+
+struct SeriesPair {
+  double sin, cos;
+};
+
+SeriesPair series(double x2) {
+  const Pair x = {x2, x2};
+  Pair p = {kSin[9], kCos[9]};
+  for (int k = 8; k >= 0; --k) p = p * x + Pair{kSin[k], kCos[k]};
+  return {p[0], p[1]};
 }
 
 }  // namespace
 
 void chain_sincos(double x, double& s, double& c) {
   const double x2 = x * x;
-  s = x + x * x2 * series(kSin, x2);
-  c = 1.0 + x2 * series(kCos, x2);
-}
-
-RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis,
-                                 double angle) {
-  RotationSegment seg;
-  seg.key = key;
-  seg.frame0 = frame0;
-  seg.frame1 = frame1;
-  seg.q = q;
-  seg.axis = axis;
-  const double span = frame1 > frame0 ? double(frame1 - frame0) : 1.0;
-  seg.speed = angle / span;
-  seg.v0 = {0, 0, 0};
-  seg.delta = {0, 0, 0};
-  return seg;
+  const SeriesPair p = series(x2);
+  s = x + x * x2 * p.sin;
+  c = 1.0 + x2 * p.cos;
 }
 
 Quatd chain_step(Quatd q, Vec3d v) {
   // With x = θ/2: sin(x)/θ = ½·(1 + x²·S(x²)) and cos(x) = 1 + x²·C(x²), θ² = |v|²;
   // no square root and no division but the one of normalize.
   const double x2 = (v.x * v.x + v.y * v.y + v.z * v.z) * 0.25;
-  const double k = 0.5 * (1.0 + x2 * series(kSin, x2));
-  const double c = 1.0 + x2 * series(kCos, x2);
+  const SeriesPair p = series(x2);
+  const double k = 0.5 * (1.0 + x2 * p.sin);
+  const double c = 1.0 + x2 * p.cos;
   return normalize(q * Quatd{v.x * k, v.y * k, v.z * k, c});
 }
 

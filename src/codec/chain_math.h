@@ -22,8 +22,19 @@ void chain_sincos(double x, double& s, double& c);
 // in [0, π]) about the unit `axis` (in q's local frame) by frame1. Its end pose
 // (q1) is left unset: only the chained codec needs one, to start the next segment,
 // and it steps there with chain_step.
-RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis,
-                                 double angle);
+// (Inline: it is on the path of every key crossing.)
+inline RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t frame1, Quatd q, Vec3d axis,
+                                        double angle) {
+  RotationSegment seg;
+  seg.key = key;
+  seg.frame0 = frame0;
+  seg.frame1 = frame1;
+  seg.q = q;
+  seg.axis = axis;
+  const double span = frame1 > frame0 ? double(frame1 - frame0) : 1.0;
+  seg.speed = angle / span;
+  return seg;
+}
 
 // The pose a velocity segment reaches at frame1: normalize(q ⊗ quat(axis, speed·span))
 // (for tests and tools; the chained codec itself chains with chain_step).

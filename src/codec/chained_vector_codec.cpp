@@ -11,6 +11,7 @@
 #include <cmath>
 #include <string>
 
+#include "codec/chain_cursors.h"
 #include "codec/codecs.h"
 #include "codec/grid_blocks.h"
 #include "vela/error.h"
@@ -103,45 +104,75 @@ Vec3d displacement(const Vector& g, double step) {
   return {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
 }
 
+VectorChainCursor cursor_at_anchor(const TrackView& view, size_t anchor_index) {
+  const grid::Layout l = grid::vector_layout(view.header);
+  VectorChainCursor c{grid::Reader(view, l, anchor_index)};
+  c.key = view.anchors[anchor_index];
+  c.next_anchor = anchor_index + 1;
+  c.value = read_anchor_value(view, l, anchor_index);
+  const Vector g = c.reader.next();
+  c.displacement = displacement(g, c.reader.step());
+  return c;
+}
+
+// A cursor at the key of `s`, a decoded segment of this track (its block known).
+VectorChainCursor cursor_at_segment(const TrackView& view, const VectorSegment& s) {
+  const grid::Layout l = grid::vector_layout(view.header);
+  VectorChainCursor c{grid::Reader(view, l, s.key / kChainedBlockKeys, s.block_bit - 1)};
+  const Vec3d& d = s.displacement;
+  c.reader.seek(s.key + 1, {d.x, d.y, d.z});
+  c.key = s.key;
+  c.next_anchor = grid::anchor_before(view, s.key) + 1;
+  c.value = s.value;
+  c.displacement = d;
+  return c;
+}
+
+// Moves the cursor forward to `key`, restarting at each anchor's stored value.
+void advance(const TrackView& view, VectorChainCursor& c, uint32_t key) {
+  while (c.key < key) {
+    ++c.key;
+    if (c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == c.key) {
+      c.value = read_anchor_value(view, grid::vector_layout(view.header), c.next_anchor++);
+    } else {
+      c.value = c.value + c.displacement;
+    }
+    const Vector g = c.reader.next();
+    c.displacement = displacement(g, c.reader.step());
+  }
+}
+
 }  // namespace
 
-VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, const VectorSegment* previous) {
-  if (view.anchors.empty() || view.anchors[0] != 0)
-    throw Error("decode: a velocity_chained track must have an anchor at key 0");
-  const grid::Layout l = grid::vector_layout(view.header);
-  const auto it = std::upper_bound(view.anchors.begin(), view.anchors.end(), key) - 1;
-  const size_t anchor_index = size_t(it - view.anchors.begin());
-  if (*it % kChainedBlockKeys != 0)
-    throw Error("decode: velocity-chained track: anchor key " + std::to_string(*it) +
-                " does not start a block");
-  const bool own = previous && grid::is_track_segment(view, *previous);
-  if (own && previous->key == key) return *previous;
-  const bool resume = own && previous->key >= *it && previous->key < key;
-  grid::Reader reader = grid::reader_from(view, l, anchor_index, resume ? previous : nullptr);
-  Vec3d value;
-  if (resume) {
-    // Continue from the cached segment: the next key starts where it ends, and its
-    // displacement is what the next key's change is counted from.
-    const Vec3d& d = previous->displacement;
-    reader.seek(previous->key + 1, {d.x, d.y, d.z});
-    value = previous->value + d;
-  } else {
-    value = read_anchor_value(view, l, anchor_index);
-  }
-  while (reader.key() < key) {
-    const Vector g = reader.next();
-    value = value + displacement(g, reader.step());
-  }
-  const Vector g = reader.next();
+VectorSegment chained_vector_segment(const TrackView& view, uint32_t key,
+                                     std::optional<VectorChainCursor>& cursor) {
+  if (size_t(key) + 1 >= view.frames.size())
+    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
+  const bool next = cursor && cursor->key + 1 == key;
+  if (!next && !(cursor && can_walk(view.anchors, *cursor, key)))
+    cursor = cursor_at_anchor(view, grid::anchor_before(view, key));
+  advance(view, *cursor, key);
+  const VectorChainCursor& c = *cursor;
   VectorSegment s;
   s.key = key;
   s.frame0 = view.frames[key];
   s.frame1 = view.frames[key + 1];
-  s.value = value;
-  s.displacement = displacement(g, reader.step());
-  s.block_bit = reader.block_at() + 1;
+  s.value = c.value;
+  s.displacement = c.displacement;
+  s.block_bit = c.reader.block_at() + 1;
   s.velocity = s.displacement * (1.0 / double(s.frame1 - s.frame0));
   return s;
+}
+
+VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, const VectorSegment* previous) {
+  const bool own = previous && grid::is_track_segment(view, *previous);
+  if (own && previous->key == key) return *previous;
+  std::optional<VectorChainCursor> cursor;
+  if (own && previous->key < key && previous->block_bit > 0) {
+    cursor = cursor_at_segment(view, *previous);
+    if (!can_walk(view.anchors, *cursor, key)) cursor.reset();
+  }
+  return chained_vector_segment(view, key, cursor);
 }
 
 std::string chained_vector_problem(const TrackView& view) {

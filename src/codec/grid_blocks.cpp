@@ -202,6 +202,16 @@ EncodedTrack assemble_track(std::span<const uint32_t> frames, std::span<const ui
   return track;
 }
 
+size_t anchor_before(const TrackView& view, uint32_t key) {
+  if (view.anchors.empty() || view.anchors[0] != 0)
+    throw Error("decode: a velocity_chained track must have an anchor at key 0");
+  const auto it = std::upper_bound(view.anchors.begin(), view.anchors.end(), key) - 1;
+  if (*it % kChainedBlockKeys != 0)
+    throw Error("decode: velocity-chained track: anchor key " + std::to_string(*it) +
+                " does not start a block");
+  return size_t(it - view.anchors.begin());
+}
+
 Reader::Reader(const TrackView& view, const Layout& layout, size_t anchor_index)
     : in_(view.reader()), l_(layout) {
   block_at_ = l_.blocks_at + in_.read(l_.anchor_at(anchor_index) + uint64_t(l_.value_bits), l_.offset_bits);
@@ -218,28 +228,38 @@ Reader::Reader(const TrackView& view, const Layout& layout, uint32_t block, uint
   start_block();
 }
 
+Reader::Fields Reader::fields_of(const BlockWidths& w, bool first_key) {
+  Fields f;
+  int shift = 0;
+  for (int c = 0; c < 3; ++c) {
+    const int width = w.width(first_key, c);
+    f.widths[c] = width;
+    f.shift[c] = uint8_t(shift);
+    f.mask[c] = width == 0 ? 0 : (uint64_t(1) << width) - 1;
+    f.bias[c] = width == 0 ? 0 : int64_t(1) << (width - 1);
+    shift += width;
+  }
+  f.total = shift;
+  return f;
+}
+
 Vector Reader::next() {
-  if (key_ == block_end()) enter_next_block();
-  const bool absolute = key_ == block_ * kChainedBlockKeys && widths_.fresh;
-  const int widths[3] = {widths_.width(absolute, 0), widths_.width(absolute, 1), widths_.width(absolute, 2)};
-  const int total = widths[0] + widths[1] + widths[2];
+  if (key_ == block_end_) enter_next_block();
+  const bool absolute = key_ == block_first_ && widths_.fresh;
+  const Fields& f = key_ == block_first_ ? first_fields_ : change_fields_;
   int64_t values[3];
-  if (total <= 56) {  // the usual case: one read for the three fields
-    uint64_t packed = in_.read(at_, total);
-    for (int c = 0; c < 3; ++c) {
-      const int w = widths[c];
-      values[c] = w == 0 ? 0 : int64_t(packed & ((uint64_t(1) << w) - 1)) - (int64_t(1) << (w - 1));
-      packed >>= w;
-    }
+  if (f.total <= 56) {  // the usual case: one read for the three fields
+    const uint64_t packed = in_.read(at_, f.total);
+    for (int c = 0; c < 3; ++c) values[c] = int64_t((packed >> f.shift[c]) & f.mask[c]) - f.bias[c];
   } else {
     uint64_t at = at_;
     for (int c = 0; c < 3; ++c) {
-      values[c] = read_signed(in_, at, widths[c]);
-      at += uint64_t(widths[c]);
+      values[c] = read_signed(in_, at, f.widths[c]);
+      at += uint64_t(f.widths[c]);
     }
   }
   for (int c = 0; c < 3; ++c) current_.n[c] = absolute ? values[c] : current_.n[c] + values[c];
-  at_ += uint64_t(total);
+  at_ += uint64_t(f.total);
   ++key_;
   return current_;
 }
@@ -261,6 +281,10 @@ void Reader::start_block() {
     throw Error("decode: velocity-chained track: key " + std::to_string(key_) + " has no block");
   widths_ = read_widths(in_, block_at_);
   at_ = block_at_ + uint64_t(widths_.header_bits());
+  block_first_ = block_ * kChainedBlockKeys;
+  block_end_ = block_end();
+  first_fields_ = fields_of(widths_, true);
+  change_fields_ = fields_of(widths_, false);
 }
 
 // A block that does not start afresh continues from the last value, on its own grid.

@@ -60,6 +60,10 @@ Layout vector_layout(const TrackHeader& h);
 std::vector<uint32_t> choose_anchors(std::span<const uint32_t> frames, uint32_t every_keys,
                                      double every_frames);
 
+// The anchor at or before `key` (its index in view.anchors); throws if key 0 has
+// none or that anchor does not start a block.
+size_t anchor_before(const TrackView& view, uint32_t key);
+
 // The coarsening of `block` (0 where the list is short).
 uint8_t coarsening_of(std::span<const uint8_t> coarsening, uint32_t block);
 
@@ -112,6 +116,17 @@ class Reader {
   void seek(uint32_t key, const double (&before)[3]);
 
  private:
+  // How to take a key's three fields (in offset binary) out of one read of `total`
+  // bits: field c is (bits >> shift[c]) & mask[c], less bias[c].
+  struct Fields {
+    int total = 0;
+    int widths[3] = {0, 0, 0};
+    uint8_t shift[3] = {0, 0, 0};
+    uint64_t mask[3] = {0, 0, 0};
+    int64_t bias[3] = {0, 0, 0};
+  };
+  static Fields fields_of(const BlockWidths& w, bool first_key);
+
   uint32_t block_end() const;
   void start_block();
   void enter_next_block();
@@ -119,8 +134,10 @@ class Reader {
   quant::BitReader in_;
   Layout l_;
   uint32_t block_ = 0, key_ = 0;
+  uint32_t block_first_ = 0, block_end_ = 0;  // the block's keys: [block_first_, block_end_)
   uint64_t block_at_ = 0, at_ = 0;
   BlockWidths widths_;
+  Fields first_fields_, change_fields_;  // of the block's first key and of the others
   Vector current_;
 };
 

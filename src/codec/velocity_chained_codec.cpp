@@ -20,6 +20,7 @@
 #include <cmath>
 #include <string>
 
+#include "codec/chain_cursors.h"
 #include "codec/chain_math.h"
 #include "codec/codecs.h"
 #include "codec/grid_blocks.h"
@@ -103,14 +104,6 @@ Vec3d grid_vector(const Vector& g, double step, uint32_t key) {
   return v;
 }
 
-RotationSegment segment_from(const TrackView& view, uint32_t key, Vec3d vector, Quatd pose) {
-  const double angle = std::sqrt(vector.x * vector.x + vector.y * vector.y + vector.z * vector.z);
-  const Vec3d axis = angle > 0 ? Vec3d{vector.x / angle, vector.y / angle, vector.z / angle} : Vec3d{1, 0, 0};
-  RotationSegment s = velocity_segment(key, view.frames[key], view.frames[key + 1], pose, axis, angle);
-  s.v0 = vector;  // the grid velocity, from which the next key's change is counted
-  return s;
-}
-
 }  // namespace
 
 EncodedTrack encode_velocity_chained_track(const RotationTrackInput& in, std::vector<Quatd>* chain_poses) {
@@ -134,48 +127,88 @@ EncodedTrack encode_velocity_chained_track(const RotationTrackInput& in, std::ve
   return grid::assemble_track(in.frames, anchors, write_pose, blocks, starts, bits.b[0], bits.b[1]);
 }
 
+namespace {
+
+// A cursor at the anchor `anchor_index`: its stored pose and first velocity.
+RotationChainCursor cursor_at_anchor(const TrackView& view, size_t anchor_index) {
+  const grid::Layout l = layout_of(view.header);
+  RotationChainCursor c{grid::Reader(view, l, anchor_index)};
+  c.key = view.anchors[anchor_index];
+  c.next_anchor = anchor_index + 1;
+  c.pose = read_anchor_pose(view, l, anchor_index);
+  const Vector g = c.reader.next();  // (before step(): next() may enter a block on another grid)
+  c.vector = grid_vector(g, c.reader.step(), c.key);
+  return c;
+}
+
+// A cursor at the key of `s`, a decoded segment of this track (its block known):
+// the segment's pose is the key's, and its grid velocity what the next change is
+// counted from.
+RotationChainCursor cursor_at_segment(const TrackView& view, const RotationSegment& s) {
+  const grid::Layout l = layout_of(view.header);
+  RotationChainCursor c{grid::Reader(view, l, s.key / kChainedBlockKeys, s.block_bit - 1)};
+  c.reader.seek(s.key + 1, {s.v0.x, s.v0.y, s.v0.z});
+  c.key = s.key;
+  c.next_anchor = grid::anchor_before(view, s.key) + 1;
+  c.pose = s.q;
+  c.vector = s.v0;
+  return c;
+}
+
+// Moves the cursor forward to `key`, restarting the chain at each anchor it passes.
+void advance(const TrackView& view, RotationChainCursor& c, uint32_t key) {
+  while (c.key < key) {
+    ++c.key;
+    if (c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == c.key) {
+      c.pose = read_anchor_pose(view, layout_of(view.header), c.next_anchor++);
+    } else {
+      c.pose = chain_step(c.pose, c.vector);
+    }
+    const Vector g = c.reader.next();
+    c.vector = grid_vector(g, c.reader.step(), c.key);
+  }
+}
+
+RotationSegment segment_at(const TrackView& view, const RotationChainCursor& c) {
+  Vec3d axis;
+  double angle = 0;
+  c.axis_angle(axis, angle);
+  RotationSegment s =
+      velocity_segment(c.key, view.frames[c.key], view.frames[c.key + 1], c.pose, axis, angle);
+  s.v0 = c.vector;  // the grid velocity, from which the next key's change is counted
+  s.block_bit = c.reader.block_at() + 1;
+  return s;
+}
+
+}  // namespace
+
+void move_cursor(const TrackView& view, uint32_t key, std::optional<RotationChainCursor>& cursor) {
+  if (size_t(key) + 1 >= view.frames.size())
+    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
+  // The usual step of sequential playback: the next key, within the anchor's span or
+  // at the next anchor.
+  const bool next = cursor && cursor->key + 1 == key;
+  if (!next && !(cursor && can_walk(view.anchors, *cursor, key)))
+    cursor = cursor_at_anchor(view, grid::anchor_before(view, key));
+  advance(view, *cursor, key);
+}
+
+RotationSegment chained_rotation_segment(const TrackView& view, uint32_t key,
+                                         std::optional<RotationChainCursor>& cursor) {
+  move_cursor(view, key, cursor);
+  return segment_at(view, *cursor);
+}
+
 RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
                                             const RotationSegment* previous) {
-  if (view.anchors.empty() || view.anchors[0] != 0)
-    throw Error("decode: a velocity_chained track must have an anchor at key 0");
   const bool own = previous && grid::is_track_segment(view, *previous);
   if (own && previous->key == key) return *previous;
-  const grid::Layout l = layout_of(view.header);
-  // The anchor at or before `key`.
-  const auto it = std::upper_bound(view.anchors.begin(), view.anchors.end(), key) - 1;
-  const size_t anchor_index = size_t(it - view.anchors.begin());
-  const uint32_t anchor_key = *it;
-  if (anchor_key % kChainedBlockKeys != 0)
-    throw Error("decode: velocity-chained track: anchor key " + std::to_string(anchor_key) +
-                " does not start a block");
-  const bool resume = own && previous->key >= anchor_key && previous->key < key;
-  grid::Reader reader = grid::reader_from(view, l, anchor_index, resume ? previous : nullptr);
-  // The pose and grid velocity of key `at`, carried forward key by key; only the
-  // wanted key becomes a whole segment.
-  uint32_t at = 0;
-  Quatd pose;
-  Vec3d vector;
-  if (resume) {
-    // The cached segment's pose ends where the next key starts, and its grid
-    // velocity is what the next key's change is counted from.
-    reader.seek(previous->key + 1, {previous->v0.x, previous->v0.y, previous->v0.z});
-    at = previous->key;
-    pose = previous->q;
-    vector = previous->v0;
-  } else {
-    at = anchor_key;
-    pose = read_anchor_pose(view, l, anchor_index);
-    const Vector g = reader.next();  // (before step(): next() may enter a block on another grid)
-    vector = grid_vector(g, reader.step(), anchor_key);
+  std::optional<RotationChainCursor> cursor;
+  if (own && previous->key < key && previous->block_bit > 0) {
+    cursor = cursor_at_segment(view, *previous);
+    if (!can_walk(view.anchors, *cursor, key)) cursor.reset();
   }
-  while (at < key) {
-    pose = chain_step(pose, vector);
-    const Vector g = reader.next();
-    vector = grid_vector(g, reader.step(), ++at);
-  }
-  RotationSegment segment = segment_from(view, key, vector, pose);
-  segment.block_bit = reader.block_at() + 1;
-  return segment;
+  return chained_rotation_segment(view, key, cursor);
 }
 
 std::string velocity_chained_problem(const TrackView& view) {

@@ -48,6 +48,17 @@ bool animated_channel(const std::vector<TrackHeader>& tracks) {
   return false;
 }
 
+// Velocity codecs: e = q ⊗ (axis, 0), 90° from q in 4D, in double before rounding.
+void write_velocity(RotationStore& r, size_t j, const Quatd& q, const Vec3d& axis, double speed) {
+  const Quatd e = q * Quatd(axis.x, axis.y, axis.z, 0.0);
+  for (int c = 0; c < 4; ++c) {
+    r.a[c][j] = float(q[c]);
+    r.b[c][j] = float(e[c]);
+  }
+  for (int c = 0; c < 3; ++c) r.c[c][j] = float(axis[c]);
+  r.rate[j] = float(speed * 0.5);
+}
+
 void write_rotation(Context::State& s, size_t j, const RotationSegment& seg) {
   RotationStore& r = s.rotation;
   const Codec codec = s.clip->codec;
@@ -71,14 +82,19 @@ void write_rotation(Context::State& s, size_t j, const RotationSegment& seg) {
         seg.frame1 == kForever || seg.frame1 <= seg.frame0 ? 0.0f : float(1.0 / (seg.frame1 - seg.frame0));
     return;
   }
-  // Velocity codecs: e = q ⊗ (axis, 0), 90° from q in 4D, in double before rounding.
-  const Quatd e = q * Quatd(seg.axis.x, seg.axis.y, seg.axis.z, 0.0);
-  for (int c = 0; c < 4; ++c) {
-    r.a[c][j] = float(q[c]);
-    r.b[c][j] = float(e[c]);
-  }
-  for (int c = 0; c < 3; ++c) r.c[c][j] = float(seg.axis[c]);
-  r.rate[j] = float(seg.speed * 0.5);
+  write_velocity(r, j, q, seg.axis, seg.speed);
+}
+
+// A velocity_chained key straight from its cursor, as velocity_segment would build it.
+void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& view,
+                            const codec::RotationChainCursor& c) {
+  const uint32_t frame0 = view.frames[c.key], frame1 = view.frames[c.key + 1];
+  r.frame0[j] = to_frame(frame0);
+  r.frame1[j] = to_frame(frame1);
+  Vec3d axis;
+  double angle = 0;
+  c.axis_angle(axis, angle);
+  write_velocity(r, j, c.pose, axis, angle / double(frame1 - frame0));
 }
 
 void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
@@ -127,9 +143,9 @@ void Context::State::invalidate() {
     fill(f1, joints, 0);
     fill(f1 + joints, padded - joints, kNever);
   }
-  for (RotationSegment& seg : rotation_segments) seg = RotationSegment{};
-  for (auto* segments : {&translation_segments, &scale_segments})
-    for (VectorSegment& seg : *segments) seg = VectorSegment{};
+  for (RotationCache& cache : rotation_caches) cache = RotationCache{};
+  for (auto* caches : {&translation_caches, &scale_caches})
+    for (VectorCache& cache : *caches) cache = VectorCache{};
   fresh_rotation = fresh_translation = fresh_scale = FreshFrames{};
 }
 
@@ -138,19 +154,24 @@ void Context::State::prepare(double time) {
   const int32_t frame = int32_t(pos.frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
   refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, [&](size_t j) {
-    RotationSegment& cached = rotation_segments[j];
-    cached = fetch_rotation(views.rotation[j], bind[j].rotation, pos.frame, &cached);
-    write_rotation(*this, j, cached);
+    RotationCache& cache = rotation_caches[j];
+    const codec::TrackView& view = views.rotation[j];
+    if (chained_animated(view)) {
+      write_chained_rotation(rotation, j, view, fetch_chained_rotation(view, pos.frame, cache));
+      return;
+    }
+    fetch_rotation(view, bind[j].rotation, pos.frame, cache);
+    write_rotation(*this, j, cache.segment);
   });
   refresh_channel(*this, fresh_translation, translation.frame0, translation.frame1, frame, [&](size_t j) {
-    VectorSegment& cached = translation_segments[j];
-    cached = fetch_vector(views.translation[j], bind[j].translation, pos.frame, &cached);
-    write_vector(translation, j, cached);
+    VectorCache& cache = translation_caches[j];
+    fetch_vector(views.translation[j], bind[j].translation, pos.frame, cache);
+    write_vector(translation, j, cache.segment);
   });
   refresh_channel(*this, fresh_scale, scale.frame0, scale.frame1, frame, [&](size_t j) {
-    VectorSegment& cached = scale_segments[j];
-    cached = fetch_vector(views.scale[j], bind[j].scale, pos.frame, &cached);
-    write_vector(scale, j, cached);
+    VectorCache& cache = scale_caches[j];
+    fetch_vector(views.scale[j], bind[j].scale, pos.frame, cache);
+    write_vector(scale, j, cache.segment);
   });
   args.frame = frame;
   args.frac = float(pos.frac);
@@ -225,9 +246,9 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
   bind(a.scale, s.scale, animated_channel(clip.scales));
   a.count = s.joints;
 
-  s.rotation_segments.resize(s.joints);
-  s.translation_segments.resize(s.joints);
-  s.scale_segments.resize(s.joints);
+  s.rotation_caches.resize(s.joints);
+  s.translation_caches.resize(s.joints);
+  s.scale_caches.resize(s.joints);
   s.stale_lanes.resize(s.padded);
   s.invalidate();
 }

@@ -65,9 +65,9 @@ struct Context::State {
 
   runtime::TrackViews views;  // validated once, at construction
   runtime::FreshFrames fresh_rotation, fresh_translation, fresh_scale;
-  // Per joint, the last segment of each track, for the chained codec's decoder.
-  std::vector<RotationSegment> rotation_segments;
-  std::vector<VectorSegment> translation_segments, scale_segments;
+  // Per joint, what each track's last fetch left (segment, chained cursor).
+  std::vector<runtime::RotationCache> rotation_caches;
+  std::vector<runtime::VectorCache> translation_caches, scale_caches;
   std::vector<uint32_t> stale_lanes;  // scratch of find_stale
 
   // Refreshes every stale lane for `frame` and sets args.frame/frac.

@@ -31,7 +31,7 @@ void sample_reference(const CompressedClip& clip, double time, std::span<Transfo
                 clip.name + "' has " + std::to_string(n));
   const runtime::FramePosition pos = runtime::frame_position(clip, time);
   for (uint32_t j = 0; j < n; ++j) {
-    const RotationSegment r = runtime::fetch_rotation(clip, j, pos.frame, nullptr);
+    const RotationSegment r = runtime::fetch_rotation(clip, j, pos.frame);
     const VectorSegment t = runtime::fetch_translation(clip, j, pos.frame);
     const VectorSegment s = runtime::fetch_scale(clip, j, pos.frame);
     out[j].rotation = exact_rotation(clip.codec, r, local_u(pos, r.frame0));

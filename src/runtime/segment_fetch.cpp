@@ -12,23 +12,29 @@ namespace {
 RotationSegment constant_rotation(const Quatd& q) { return codec::constant_rotation_segment(q); }
 VectorSegment constant_vector(const Vec3d& v) { return codec::constant_vector_segment(v); }
 
-// Whether `s` is a decoded segment of an animated track (not a constant, nor the
-// blank segment a reset Context holds).
-bool animated_segment(const RotationSegment& s) { return s.frame1 != kForever && s.frame1 > s.frame0; }
-
 // Whether `frame` lies in the segment right after the animated segment `cached`.
-bool in_next_segment(const codec::TrackView& view, const RotationSegment& cached, uint32_t frame) {
+template <class Segment>
+bool in_next_segment(const codec::TrackView& view, const Segment& cached, uint32_t frame) {
   if (frame < cached.frame1) return false;
   const uint64_t next_end = uint64_t(cached.key) + 2;
   return next_end < view.frames.size() && frame < view.frames[next_end];
 }
 
-RotationSegment decode_key(const codec::TrackView& view, uint32_t key, const RotationSegment* previous) {
+// The key of the animated segment holding `frame`. Playing forward, a crossing lands
+// in the segment after the cached one, whose key needs no search.
+template <class Segment>
+uint32_t key_of(const codec::TrackView& view, uint32_t frame, const Segment& cached) {
+  const bool earlier = cached.frame1 != kForever && cached.frame1 > cached.frame0;
+  return earlier && in_next_segment(view, cached, frame) ? cached.key + 1
+                                                         : codec::segment_key(view.frames, frame);
+}
+
+RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationCache& cache) {
   switch (view.codec) {
     case Codec::velocity:
       return codec::decode_velocity_key(view, key);
     case Codec::velocity_chained:
-      return codec::decode_velocity_chained_key(view, key, previous);
+      return codec::chained_rotation_segment(view, key, cache.chain);
     case Codec::expmap:
       return codec::decode_expmap_key(view, key);
     case Codec::keyframe:
@@ -37,16 +43,8 @@ RotationSegment decode_key(const codec::TrackView& view, uint32_t key, const Rot
   throw Error("decode: unknown codec " + std::to_string(int(view.codec)));
 }
 
-// An animated track's segment holding `frame`. Playing forward, a crossing lands in
-// the segment after the cached one, whose key needs no search.
-RotationSegment animated_rotation(const codec::TrackView& view, uint32_t frame,
-                                  const RotationSegment* cached) {
-  const RotationSegment* earlier = cached && animated_segment(*cached) ? cached : nullptr;
-  const uint32_t key = earlier && in_next_segment(view, *earlier, frame)
-                           ? earlier->key + 1
-                           : codec::segment_key(view.frames, frame);
-  // An earlier segment of the same track lets velocity_chained continue its chain.
-  RotationSegment s = decode_key(view, key, earlier && earlier->key < key ? earlier : nullptr);
+RotationSegment animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCache& cache) {
+  RotationSegment s = decode_key(view, key_of(view, frame, cache.segment), cache);
   if (s.frame1 == kForever) {
     const uint32_t k = s.key;
     s = constant_rotation(s.q);
@@ -72,42 +70,61 @@ TrackViews validated_track_views(const CompressedClip& clip) {
   return views;
 }
 
-RotationSegment fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame,
-                               const RotationSegment* cached) {
+void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame, RotationCache& cache) {
   switch (view.header.kind) {
     case TrackKind::bind:
-      return constant_rotation(bind);
+      cache.segment = constant_rotation(bind);
+      return;
     case TrackKind::constant:
-      return constant_rotation(codec::decode_rotation(view, frame, bind, nullptr).q);
+      cache.segment = constant_rotation(codec::decode_rotation(view, frame, bind, nullptr).q);
+      return;
     case TrackKind::animated:
-      break;
+      cache.segment = animated_rotation(view, frame, cache);
+      return;
   }
-  return animated_rotation(view, frame, cached);
 }
 
-VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame,
-                           const VectorSegment* cached) {
-  if (view.header.kind == TrackKind::bind) return constant_vector(bind);
-  const bool earlier = cached && cached->frame1 != kForever && cached->frame1 > cached->frame0;
-  VectorSegment s = codec::decode_vector(view, frame, bind, earlier ? cached : nullptr);
+void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache) {
+  VectorSegment s;
+  if (view.header.kind == TrackKind::animated && view.codec == Codec::velocity_chained)
+    s = codec::chained_vector_segment(view, key_of(view, frame, cache.segment), cache.chain);
+  else if (view.header.kind == TrackKind::bind)
+    s = constant_vector(bind);
+  else
+    s = codec::decode_vector(view, frame, bind);
   if (view.header.kind == TrackKind::constant || s.frame1 == kForever) s = constant_vector(s.value);
-  return s;
+  cache.segment = s;
 }
 
-RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame,
-                               const RotationSegment* cached) {
+const codec::RotationChainCursor& fetch_chained_rotation(const codec::TrackView& view, uint32_t frame,
+                                                         RotationCache& cache) {
+  const std::optional<codec::RotationChainCursor>& c = cache.chain;
+  const bool in_next = c && frame >= view.frames[c->key + 1] && size_t(c->key) + 2 < view.frames.size() &&
+                       frame < view.frames[c->key + 2];
+  const uint32_t key = in_next ? c->key + 1 : codec::segment_key(view.frames, frame);
+  codec::move_cursor(view, key, cache.chain);
+  return *cache.chain;
+}
+
+RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
   const codec::TrackView view = codec::track_view(clip, codec::TrackType::rotation, joint);
-  return fetch_rotation(view, clip.skeleton.bind_pose.at(joint).rotation, frame, cached);
+  RotationCache cache;
+  fetch_rotation(view, clip.skeleton.bind_pose.at(joint).rotation, frame, cache);
+  return cache.segment;
 }
 
 VectorSegment fetch_translation(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
   const codec::TrackView view = codec::track_view(clip, codec::TrackType::translation, joint);
-  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).translation, frame, nullptr);
+  VectorCache cache;
+  fetch_vector(view, clip.skeleton.bind_pose.at(joint).translation, frame, cache);
+  return cache.segment;
 }
 
 VectorSegment fetch_scale(const CompressedClip& clip, uint32_t joint, uint32_t frame) {
   const codec::TrackView view = codec::track_view(clip, codec::TrackType::scale, joint);
-  return fetch_vector(view, clip.skeleton.bind_pose.at(joint).scale, frame, nullptr);
+  VectorCache cache;
+  fetch_vector(view, clip.skeleton.bind_pose.at(joint).scale, frame, cache);
+  return cache.segment;
 }
 
 void check_clip_shape(const CompressedClip& clip) {

@@ -5,8 +5,10 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
+#include "codec/chain_cursors.h"
 #include "codec/track_view.h"
 #include "vela/compressed_clip.h"
 #include "vela/segment.h"
@@ -24,18 +26,34 @@ struct TrackViews {
 };
 TrackViews validated_track_views(const CompressedClip& clip);
 
-// `cached` is the joint's previous segment on this track (or null): when `frame`
-// lies in the very next segment its key is the next one (no search), and the
-// velocity_chained decoder starts from it instead of from an anchor.
-RotationSegment fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame,
-                               const RotationSegment* cached);
-// (`cached`: the joint's previous segment on this track, or null, as for rotations.)
-VectorSegment fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame,
-                           const VectorSegment* cached);
+// What a Context keeps of one track between calls: the last segment fetched and,
+// for velocity_chained, the cursor its decoder continues from. When the next frame
+// lies in the very next segment its key is the next one (no search), and a chained
+// track takes one step from the cursor instead of starting at an anchor.
+struct RotationCache {
+  RotationSegment segment;
+  std::optional<codec::RotationChainCursor> chain;
+};
+struct VectorCache {
+  VectorSegment segment;
+  std::optional<codec::VectorChainCursor> chain;
+};
+
+// Sets cache.segment to the segment of `frame`.
+void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame, RotationCache& cache);
+void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache);
+
+// An animated velocity_chained rotation track, whose decoder the runtime drives
+// directly: fetch_chained_rotation moves cache.chain to the key of `frame` (playing
+// forward, the next key, found without a search) and leaves cache.segment as it was.
+inline bool chained_animated(const codec::TrackView& view) {
+  return view.codec == Codec::velocity_chained && view.header.kind == TrackKind::animated;
+}
+const codec::RotationChainCursor& fetch_chained_rotation(const codec::TrackView& view, uint32_t frame,
+                                                         RotationCache& cache);
 
 // The same on a clip, validating the track on every call (the reference sampler).
-RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame,
-                               const RotationSegment* cached);
+RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame);
 VectorSegment fetch_translation(const CompressedClip& clip, uint32_t joint, uint32_t frame);
 VectorSegment fetch_scale(const CompressedClip& clip, uint32_t joint, uint32_t frame);
 
