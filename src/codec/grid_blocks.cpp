@@ -243,23 +243,14 @@ Reader::Fields Reader::fields_of(const BlockWidths& w, bool first_key) {
   return f;
 }
 
-Vector Reader::next() {
-  if (key_ == block_end_) enter_next_block();
-  const bool absolute = key_ == block_first_ && widths_.fresh;
-  const Fields& f = key_ == block_first_ ? first_fields_ : change_fields_;
-  int64_t values[3];
-  if (f.total <= 56) {  // the usual case: one read for the three fields
-    const uint64_t packed = in_.read(at_, f.total);
-    for (int c = 0; c < 3; ++c) values[c] = int64_t((packed >> f.shift[c]) & f.mask[c]) - f.bias[c];
-  } else {
-    uint64_t at = at_;
-    for (int c = 0; c < 3; ++c) {
-      values[c] = read_signed(in_, at, f.widths[c]);
-      at += uint64_t(f.widths[c]);
-    }
+Vector Reader::next_wide(const Fields& f, bool absolute) {
+  uint64_t at = at_;
+  for (int c = 0; c < 3; ++c) {
+    const int64_t value = read_signed(in_, at, f.widths[c]);
+    current_.n[c] = absolute ? value : current_.n[c] + value;
+    at += uint64_t(f.widths[c]);
   }
-  for (int c = 0; c < 3; ++c) current_.n[c] = absolute ? values[c] : current_.n[c] + values[c];
-  at_ += uint64_t(f.total);
+  at_ = at;
   ++key_;
   return current_;
 }

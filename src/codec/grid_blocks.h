@@ -126,6 +126,7 @@ class Reader {
     int64_t bias[3] = {0, 0, 0};
   };
   static Fields fields_of(const BlockWidths& w, bool first_key);
+  Vector next_wide(const Fields& f, bool absolute);  // fields of more than 56 bits
 
   uint32_t block_end() const;
   void start_block();
@@ -141,21 +142,30 @@ class Reader {
   Vector current_;
 };
 
+// Inline: the key decoders call it once per key.
+inline Vector Reader::next() {
+  if (key_ == block_end_) enter_next_block();
+  const bool first = key_ == block_first_;
+  const bool absolute = first && widths_.fresh;
+  const Fields& f = first ? first_fields_ : change_fields_;
+  if (f.total > 56) [[unlikely]]
+    return next_wide(f, absolute);
+  const uint64_t packed = in_.read(at_, f.total);  // the three fields at once
+  for (int c = 0; c < 3; ++c) {
+    const int64_t value = int64_t((packed >> f.shift[c]) & f.mask[c]) - f.bias[c];
+    current_.n[c] = absolute ? value : current_.n[c] + value;
+  }
+  at_ += uint64_t(f.total);
+  ++key_;
+  return current_;
+}
+
 // Whether `s` is one of this track's segments (its frames are the track's): only
 // such a cached segment is resumed from (a blank or foreign one is ignored).
 template <class Segment>
 bool is_track_segment(const TrackView& view, const Segment& s) {
   return size_t(s.key) + 1 < view.frames.size() && s.frame0 == view.frames[s.key] &&
          s.frame1 == view.frames[s.key + 1];
-}
-
-// A reader from the block of the segment `resume_from` (if not null and its block is
-// known), else from the anchor's block.
-template <class Segment>
-Reader reader_from(const TrackView& view, const Layout& l, size_t anchor_index, const Segment* resume_from) {
-  if (resume_from && resume_from->block_bit > 0)
-    return Reader(view, l, resume_from->key / kChainedBlockKeys, resume_from->block_bit - 1);
-  return Reader(view, l, anchor_index);
 }
 
 // Walks every value of a track: anchors must sit at block starts, point at their
