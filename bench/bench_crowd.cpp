@@ -58,6 +58,10 @@ void run_crowd(benchmark::State& state, const BenchInfo& info) {
     return;
   }
   const double step = 1.0 / 60.0;
+  // Warm-up, untimed: each instance's first sample is a seek from a fresh context (for
+  // velocity_chained up to 50 µs per pose), which would otherwise dominate a short run
+  // of what is meant to be steady 60 Hz playback.
+  sample_batch(crowd.instances, info.threads);
   for (auto _ : state) {
     sample_batch(crowd.instances, info.threads);
     benchmark::ClobberMemory();

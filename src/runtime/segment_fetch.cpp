@@ -1,5 +1,6 @@
 #include "runtime/segment_fetch.h"
 
+#include <optional>
 #include <string>
 
 #include "codec/codecs.h"
@@ -12,21 +13,20 @@ namespace {
 RotationSegment constant_rotation(const Quatd& q) { return codec::constant_rotation_segment(q); }
 VectorSegment constant_vector(const Vec3d& v) { return codec::constant_vector_segment(v); }
 
-// Whether `frame` lies in the segment right after the animated segment `cached`.
-template <class Segment>
-bool in_next_segment(const codec::TrackView& view, const Segment& cached, uint32_t frame) {
-  if (frame < cached.frame1) return false;
-  const uint64_t next_end = uint64_t(cached.key) + 2;
-  return next_end < view.frames.size() && frame < view.frames[next_end];
+// The key of the animated segment holding `frame`, `last` the key fetched before (if
+// any). Playing forward, a crossing lands in the segment after it: no search.
+uint32_t key_holding(const codec::TrackView& view, uint32_t frame, std::optional<uint32_t> last) {
+  const bool in_next = last && frame >= view.frames[*last + 1] && size_t(*last) + 2 < view.frames.size() &&
+                       frame < view.frames[*last + 2];
+  return in_next ? *last + 1 : codec::segment_key(view.frames, frame);
 }
 
-// The key of the animated segment holding `frame`. Playing forward, a crossing lands
-// in the segment after the cached one, whose key needs no search.
+// The same, after the cached segment (none if it is blank or constant).
 template <class Segment>
 uint32_t key_of(const codec::TrackView& view, uint32_t frame, const Segment& cached) {
-  const bool earlier = cached.frame1 != kForever && cached.frame1 > cached.frame0;
-  return earlier && in_next_segment(view, cached, frame) ? cached.key + 1
-                                                         : codec::segment_key(view.frames, frame);
+  const bool animated = cached.frame1 != kForever && cached.frame1 > cached.frame0 &&
+                        size_t(cached.key) + 1 < view.frames.size();
+  return key_holding(view, frame, animated ? std::optional<uint32_t>(cached.key) : std::nullopt);
 }
 
 RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationCache& cache) {
@@ -98,11 +98,8 @@ void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t fram
 
 const codec::RotationChainCursor& fetch_chained_rotation(const codec::TrackView& view, uint32_t frame,
                                                          RotationCache& cache) {
-  const std::optional<codec::RotationChainCursor>& c = cache.chain;
-  const bool in_next = c && frame >= view.frames[c->key + 1] && size_t(c->key) + 2 < view.frames.size() &&
-                       frame < view.frames[c->key + 2];
-  const uint32_t key = in_next ? c->key + 1 : codec::segment_key(view.frames, frame);
-  codec::move_cursor(view, key, cache.chain);
+  const std::optional<uint32_t> last = cache.chain ? std::optional<uint32_t>(cache.chain->key) : std::nullopt;
+  codec::move_cursor(view, key_holding(view, frame, last), cache.chain);
   return *cache.chain;
 }
 
