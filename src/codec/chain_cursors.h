@@ -21,6 +21,9 @@ namespace vela::codec {
 // A rotation track at `key`: the reader has just read the key's velocity.
 struct RotationChainCursor {
   explicit RotationChainCursor(const grid::Reader& r) : reader(r) {}
+  // With its reader at an anchor's block (built in place).
+  RotationChainCursor(const TrackView& view, const grid::Layout& l, size_t anchor_index)
+      : reader(view, l, anchor_index) {}
   grid::Reader reader;
   uint32_t key = 0;
   size_t next_anchor = 0;  // index in view.anchors of the first anchor after `key`
@@ -37,6 +40,8 @@ struct RotationChainCursor {
 // A translation or scale track at `key`: the reader has just read its displacement.
 struct VectorChainCursor {
   explicit VectorChainCursor(const grid::Reader& r) : reader(r) {}
+  VectorChainCursor(const TrackView& view, const grid::Layout& l, size_t anchor_index)
+      : reader(view, l, anchor_index) {}
   grid::Reader reader;
   uint32_t key = 0;
   size_t next_anchor = 0;

@@ -104,15 +104,15 @@ Vec3d displacement(const Vector& g, double step) {
   return {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
 }
 
-VectorChainCursor cursor_at_anchor(const TrackView& view, size_t anchor_index) {
+// Puts `cursor` at the anchor `anchor_index` (built in place, as for rotations).
+void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<VectorChainCursor>& cursor) {
   const grid::Layout l = grid::vector_layout(view.header);
-  VectorChainCursor c{grid::Reader(view, l, anchor_index)};
+  VectorChainCursor& c = cursor.emplace(view, l, anchor_index);
   c.key = view.anchors[anchor_index];
   c.next_anchor = anchor_index + 1;
   c.value = read_anchor_value(view, l, anchor_index);
   const Vector g = c.reader.next();
   c.displacement = displacement(g, c.reader.step());
-  return c;
 }
 
 // A cursor at the key of `s`, a decoded segment of this track (its block known).
@@ -150,7 +150,7 @@ VectorSegment chained_vector_segment(const TrackView& view, uint32_t key,
     throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
   const bool next = cursor && cursor->key + 1 == key;
   if (!next && !(cursor && can_walk(view.anchors, *cursor, key)))
-    cursor = cursor_at_anchor(view, grid::anchor_before(view, key));
+    start_at_anchor(view, grid::anchor_before(view, key), cursor);
   advance(view, *cursor, key);
   const VectorChainCursor& c = *cursor;
   VectorSegment s;

@@ -151,10 +151,9 @@ inline Vector Reader::next() {
   if (f.total > 56) [[unlikely]]
     return next_wide(f, absolute);
   const uint64_t packed = in_.read(at_, f.total);  // the three fields at once
-  for (int c = 0; c < 3; ++c) {
-    const int64_t value = int64_t((packed >> f.shift[c]) & f.mask[c]) - f.bias[c];
-    current_.n[c] = absolute ? value : current_.n[c] + value;
-  }
+  int64_t values[3];
+  for (int c = 0; c < 3; ++c) values[c] = int64_t((packed >> f.shift[c]) & f.mask[c]) - f.bias[c];
+  for (int c = 0; c < 3; ++c) current_.n[c] = absolute ? values[c] : current_.n[c] + values[c];
   at_ += uint64_t(f.total);
   ++key_;
   return current_;

@@ -129,16 +129,17 @@ EncodedTrack encode_velocity_chained_track(const RotationTrackInput& in, std::ve
 
 namespace {
 
-// A cursor at the anchor `anchor_index`: its stored pose and first velocity.
-RotationChainCursor cursor_at_anchor(const TrackView& view, size_t anchor_index) {
+// Puts `cursor` at the anchor `anchor_index`: its stored pose and first velocity.
+// (Built in place: a seek restarts cursors often, and copying a just-built one
+// costs more than building it.)
+void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<RotationChainCursor>& cursor) {
   const grid::Layout l = layout_of(view.header);
-  RotationChainCursor c{grid::Reader(view, l, anchor_index)};
+  RotationChainCursor& c = cursor.emplace(view, l, anchor_index);
   c.key = view.anchors[anchor_index];
   c.next_anchor = anchor_index + 1;
   c.pose = read_anchor_pose(view, l, anchor_index);
   const Vector g = c.reader.next();  // (before step(): next() may enter a block on another grid)
   c.vector = grid_vector(g, c.reader.step(), c.key);
-  return c;
 }
 
 // A cursor at the key of `s`, a decoded segment of this track (its block known):
@@ -189,7 +190,7 @@ void move_cursor(const TrackView& view, uint32_t key, std::optional<RotationChai
   // at the next anchor.
   const bool next = cursor && cursor->key + 1 == key;
   if (!next && !(cursor && can_walk(view.anchors, *cursor, key)))
-    cursor = cursor_at_anchor(view, grid::anchor_before(view, key));
+    start_at_anchor(view, grid::anchor_before(view, key), cursor);
   advance(view, *cursor, key);
 }
 
