@@ -8,6 +8,7 @@
 #include <cstring>
 #include <optional>
 #include <random>
+#include <span>
 #include <vector>
 
 #include "codec/chain_cursors.h"
@@ -185,6 +186,42 @@ TEST(CodecTracks, ChainCursorsDecodeLikeTheEncoderInAnyOrder) {
     ASSERT_EQ(std::memcmp(&s.displacement, &seeked.displacement, sizeof s.value), 0) << "key " << k;
     ASSERT_EQ(vcursor->key, k);
   }
+}
+
+// A cursor whose decode throws (a corrupt key) is dropped, not left half-moved: the
+// next call starts again from an anchor instead of returning stale values for the key
+// the cursor claimed. The corrupt track is found by flipping payload bits until a
+// walk throws past the first key.
+TEST(CodecTracks, ACursorThatFailsToDecodeIsDropped) {
+  const uint32_t samples = 300;
+  const std::vector<uint32_t> frames = every_nth(samples, 2);
+  codec::RotationTrackInput in = input_for(wavy_track(samples, 3), frames, {{16, 13, 0}});
+  in.anchor_keys = 32;
+  const codec::EncodedTrack track = codec::encode_rotation_track(Codec::velocity_chained, in);
+  const std::span<const uint8_t> original = track.const_bytes();
+  const uint32_t segments = uint32_t(frames.size() - 1);
+  for (size_t bit = original.size() * 8 / 2; bit < original.size() * 8; ++bit) {
+    std::vector<uint8_t> bytes(original.begin(), original.end());
+    bytes[bit / 8] ^= uint8_t(1u << (bit % 8));
+    const codec::TrackView view{track.header, track.frames, track.anchors, track.params,
+                                bytes,        samples,      Codec::velocity_chained};
+    std::optional<codec::RotationChainCursor> cursor;
+    uint32_t failed_at = 0;
+    for (uint32_t k = 0; k < segments && failed_at == 0; ++k) {
+      try {
+        codec::chained_rotation_segment(view, k, cursor);
+      } catch (const Error&) {
+        failed_at = k;
+      }
+    }
+    if (failed_at == 0) continue;
+    EXPECT_FALSE(cursor.has_value()) << "cursor kept after a failure at key " << failed_at;
+    EXPECT_THROW(codec::chained_rotation_segment(view, failed_at, cursor), Error);
+    const RotationSegment again = codec::chained_rotation_segment(view, 0, cursor);
+    EXPECT_TRUE(same_bits(again.q, codec::decode_velocity_chained_key(view, 0, nullptr).q));
+    return;
+  }
+  FAIL() << "no bit flip made the track fail to decode";
 }
 
 // A half turn per key on a coarse grid: rounding must not push a velocity past π.

@@ -11,8 +11,10 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 
 #include "codec/grid_blocks.h"
+#include "vela/error.h"
 #include "vela/math.h"
 #include "vela/segment.h"
 
@@ -49,11 +51,50 @@ struct VectorChainCursor {
   Vec3d displacement;  // of the key's segment, on its block's grid
 };
 
-// Whether walking a cursor forward to `key` passes no anchor (else starting at the
-// anchor is nearer).
-template <class Cursor>
-bool can_walk(std::span<const uint32_t> anchors, const Cursor& c, uint32_t key) {
-  return c.key <= key && (c.next_anchor >= anchors.size() || anchors[c.next_anchor] > key);
+// Whether walking a cursor forward from `at` (the first anchor after it: index
+// `next_anchor`) to `key` passes no anchor (else starting at the anchor is nearer).
+inline bool can_walk(std::span<const uint32_t> anchors, uint32_t at, size_t next_anchor, uint32_t key) {
+  return at <= key && (next_anchor >= anchors.size() || anchors[next_anchor] > key);
+}
+
+// The walk both chained codecs share. `start(anchor_index)` puts the cursor at an
+// anchor (its stored value, its block); `step(cursor)` moves it one key on inside an
+// anchor's span. The cursor goes forward from where it is if no anchor lies between,
+// else from the anchor at or before `key`; at each anchor it passes it restarts
+// there, as a decode from that anchor would. If decoding throws, the cursor is
+// dropped: a half-moved one would claim a key whose values it does not hold.
+template <class Cursor, class Start, class Step>
+void walk_to(const TrackView& view, uint32_t key, std::optional<Cursor>& cursor, Start start, Step step) {
+  if (size_t(key) + 1 >= view.frames.size())
+    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
+  try {
+    const bool next = cursor && cursor->key + 1 == key;  // sequential playback
+    if (!next && !(cursor && can_walk(view.anchors, cursor->key, cursor->next_anchor, key)))
+      start(grid::anchor_before(view, key));
+    while (cursor->key < key) {
+      const size_t a = cursor->next_anchor;
+      if (a < view.anchors.size() && view.anchors[a] == cursor->key + 1)
+        start(a);
+      else
+        step(*cursor);
+    }
+  } catch (...) {
+    cursor.reset();
+    throw;
+  }
+}
+
+// Whether decoding `key` may continue from `previous`, a segment of this track (or
+// null): it is earlier, its block is known and no anchor lies between. Gives the
+// index of the first anchor after it.
+template <class Segment>
+std::optional<size_t> resumable(const TrackView& view, const Segment* previous, uint32_t key) {
+  if (!previous || !grid::is_track_segment(view, *previous) || previous->key >= key ||
+      previous->block_bit == 0)
+    return std::nullopt;
+  const size_t next_anchor = grid::anchor_before(view, previous->key) + 1;
+  if (!can_walk(view.anchors, previous->key, next_anchor, key)) return std::nullopt;
+  return next_anchor;
 }
 
 // Moves `cursor` to `key` of an animated velocity_chained track: forward from where it

@@ -7,6 +7,15 @@
 // chain is bit-identical wherever it is computed.
 #pragma once
 
+// Every translation unit that includes this header must be built with vela_flags
+// (-ffp-contract=off): these inline functions are the file format's arithmetic.
+#if defined(__FAST_MATH__)
+#error "codec/chain_math.h: -ffast-math would change the chained codec's arithmetic"
+#endif
+#if defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ != 0
+#error "codec/chain_math.h: needs double arithmetic in double registers (SSE2), not x87"
+#endif
+
 #include <cstdint>
 
 #include "vela/math.h"
@@ -57,6 +66,11 @@ inline void chain_sincos(double x, double& s, double& c) {
   c = 1.0 + x2 * p.cos;
 }
 
+// Radians per frame of a segment turning by `angle` over [frame0, frame1).
+inline double segment_speed(double angle, uint32_t frame0, uint32_t frame1) {
+  return angle / (frame1 > frame0 ? double(frame1 - frame0) : 1.0);
+}
+
 // The segment [frame0, frame1) starting at pose q and turning by `angle` (radians,
 // in [0, π]) about the unit `axis` (in q's local frame) by frame1. Its end pose
 // (q1) is left unset: only the chained codec needs one, to start the next segment,
@@ -70,8 +84,7 @@ inline RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t 
   seg.frame1 = frame1;
   seg.q = q;
   seg.axis = axis;
-  const double span = frame1 > frame0 ? double(frame1 - frame0) : 1.0;
-  seg.speed = angle / span;
+  seg.speed = segment_speed(angle, frame0, frame1);
   return seg;
 }
 

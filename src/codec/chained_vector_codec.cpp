@@ -115,43 +115,33 @@ void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<V
   c.displacement = displacement(g, c.reader.step());
 }
 
+// The next key inside an anchor's span: its value is where the key before ends.
+void step(VectorChainCursor& c) {
+  c.value = c.value + c.displacement;
+  ++c.key;
+  const Vector g = c.reader.next();
+  c.displacement = displacement(g, c.reader.step());
+}
+
 // A cursor at the key of `s`, a decoded segment of this track (its block known).
-VectorChainCursor cursor_at_segment(const TrackView& view, const VectorSegment& s) {
-  const grid::Layout l = grid::vector_layout(view.header);
-  VectorChainCursor c{grid::Reader(view, l, s.key / kChainedBlockKeys, s.block_bit - 1)};
+VectorChainCursor cursor_at_segment(const TrackView& view, const VectorSegment& s, size_t next_anchor) {
+  VectorChainCursor c{
+      grid::Reader(view, grid::vector_layout(view.header), s.key / kChainedBlockKeys, s.block_bit - 1)};
   const Vec3d& d = s.displacement;
   c.reader.seek(s.key + 1, {d.x, d.y, d.z});
   c.key = s.key;
-  c.next_anchor = grid::anchor_before(view, s.key) + 1;
+  c.next_anchor = next_anchor;
   c.value = s.value;
   c.displacement = d;
   return c;
-}
-
-// Moves the cursor forward to `key`, restarting at each anchor's stored value.
-void advance(const TrackView& view, VectorChainCursor& c, uint32_t key) {
-  while (c.key < key) {
-    ++c.key;
-    if (c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == c.key) {
-      c.value = read_anchor_value(view, grid::vector_layout(view.header), c.next_anchor++);
-    } else {
-      c.value = c.value + c.displacement;
-    }
-    const Vector g = c.reader.next();
-    c.displacement = displacement(g, c.reader.step());
-  }
 }
 
 }  // namespace
 
 VectorSegment chained_vector_segment(const TrackView& view, uint32_t key,
                                      std::optional<VectorChainCursor>& cursor) {
-  if (size_t(key) + 1 >= view.frames.size())
-    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
-  const bool next = cursor && cursor->key + 1 == key;
-  if (!next && !(cursor && can_walk(view.anchors, *cursor, key)))
-    start_at_anchor(view, grid::anchor_before(view, key), cursor);
-  advance(view, *cursor, key);
+  walk_to(
+      view, key, cursor, [&](size_t anchor) { start_at_anchor(view, anchor, cursor); }, step);
   const VectorChainCursor& c = *cursor;
   VectorSegment s;
   s.key = key;
@@ -165,13 +155,10 @@ VectorSegment chained_vector_segment(const TrackView& view, uint32_t key,
 }
 
 VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, const VectorSegment* previous) {
-  const bool own = previous && grid::is_track_segment(view, *previous);
-  if (own && previous->key == key) return *previous;
+  if (previous && grid::is_track_segment(view, *previous) && previous->key == key) return *previous;
   std::optional<VectorChainCursor> cursor;
-  if (own && previous->key < key && previous->block_bit > 0) {
-    cursor = cursor_at_segment(view, *previous);
-    if (!can_walk(view.anchors, *cursor, key)) cursor.reset();
-  }
+  if (const std::optional<size_t> next_anchor = resumable(view, previous, key))
+    cursor = cursor_at_segment(view, *previous, *next_anchor);
   return chained_vector_segment(view, key, cursor);
 }
 

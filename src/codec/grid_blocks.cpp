@@ -214,6 +214,9 @@ size_t anchor_before(const TrackView& view, uint32_t key) {
 
 Reader::Reader(const TrackView& view, const Layout& layout, size_t anchor_index)
     : in_(view.reader()), l_(layout) {
+  if (view.anchors[anchor_index] % kChainedBlockKeys != 0)
+    throw Error("decode: velocity-chained track: anchor key " + std::to_string(view.anchors[anchor_index]) +
+                " does not start a block");
   block_at_ = l_.blocks_at + in_.read(l_.anchor_at(anchor_index) + uint64_t(l_.value_bits), l_.offset_bits);
   block_ = view.anchors[anchor_index] / kChainedBlockKeys;
   key_ = block_ * kChainedBlockKeys;

@@ -142,32 +142,26 @@ void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<R
   c.vector = grid_vector(g, c.reader.step(), c.key);
 }
 
+// The next key inside an anchor's span: its pose is where the key before ends.
+void step(RotationChainCursor& c) {
+  c.pose = chain_step(c.pose, c.vector);
+  ++c.key;
+  const Vector g = c.reader.next();
+  c.vector = grid_vector(g, c.reader.step(), c.key);
+}
+
 // A cursor at the key of `s`, a decoded segment of this track (its block known):
 // the segment's pose is the key's, and its grid velocity what the next change is
 // counted from.
-RotationChainCursor cursor_at_segment(const TrackView& view, const RotationSegment& s) {
-  const grid::Layout l = layout_of(view.header);
-  RotationChainCursor c{grid::Reader(view, l, s.key / kChainedBlockKeys, s.block_bit - 1)};
+RotationChainCursor cursor_at_segment(const TrackView& view, const RotationSegment& s, size_t next_anchor) {
+  RotationChainCursor c{
+      grid::Reader(view, layout_of(view.header), s.key / kChainedBlockKeys, s.block_bit - 1)};
   c.reader.seek(s.key + 1, {s.v0.x, s.v0.y, s.v0.z});
   c.key = s.key;
-  c.next_anchor = grid::anchor_before(view, s.key) + 1;
+  c.next_anchor = next_anchor;
   c.pose = s.q;
   c.vector = s.v0;
   return c;
-}
-
-// Moves the cursor forward to `key`, restarting the chain at each anchor it passes.
-void advance(const TrackView& view, RotationChainCursor& c, uint32_t key) {
-  while (c.key < key) {
-    ++c.key;
-    if (c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == c.key) {
-      c.pose = read_anchor_pose(view, layout_of(view.header), c.next_anchor++);
-    } else {
-      c.pose = chain_step(c.pose, c.vector);
-    }
-    const Vector g = c.reader.next();
-    c.vector = grid_vector(g, c.reader.step(), c.key);
-  }
 }
 
 RotationSegment segment_at(const TrackView& view, const RotationChainCursor& c) {
@@ -184,14 +178,8 @@ RotationSegment segment_at(const TrackView& view, const RotationChainCursor& c) 
 }  // namespace
 
 void move_cursor(const TrackView& view, uint32_t key, std::optional<RotationChainCursor>& cursor) {
-  if (size_t(key) + 1 >= view.frames.size())
-    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
-  // The usual step of sequential playback: the next key, within the anchor's span or
-  // at the next anchor.
-  const bool next = cursor && cursor->key + 1 == key;
-  if (!next && !(cursor && can_walk(view.anchors, *cursor, key)))
-    start_at_anchor(view, grid::anchor_before(view, key), cursor);
-  advance(view, *cursor, key);
+  walk_to(
+      view, key, cursor, [&](size_t anchor) { start_at_anchor(view, anchor, cursor); }, step);
 }
 
 RotationSegment chained_rotation_segment(const TrackView& view, uint32_t key,
@@ -202,13 +190,10 @@ RotationSegment chained_rotation_segment(const TrackView& view, uint32_t key,
 
 RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
                                             const RotationSegment* previous) {
-  const bool own = previous && grid::is_track_segment(view, *previous);
-  if (own && previous->key == key) return *previous;
+  if (previous && grid::is_track_segment(view, *previous) && previous->key == key) return *previous;
   std::optional<RotationChainCursor> cursor;
-  if (own && previous->key < key && previous->block_bit > 0) {
-    cursor = cursor_at_segment(view, *previous);
-    if (!can_walk(view.anchors, *cursor, key)) cursor.reset();
-  }
+  if (const std::optional<size_t> next_anchor = resumable(view, previous, key))
+    cursor = cursor_at_segment(view, *previous, *next_anchor);
   return chained_rotation_segment(view, key, cursor);
 }
 

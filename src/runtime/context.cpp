@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "codec/chain_math.h"
 #include "runtime/context_state.h"
 #include "runtime/frame_position.h"
 #include "runtime/segment_fetch.h"
@@ -94,7 +95,7 @@ void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& 
   Vec3d axis;
   double angle = 0;
   c.axis_angle(axis, angle);
-  write_velocity(r, j, c.pose, axis, angle / double(frame1 - frame0));
+  write_velocity(r, j, c.pose, axis, codec::segment_speed(angle, frame0, frame1));
 }
 
 void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
@@ -128,6 +129,19 @@ void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame
   fresh = fresh_frames(frame0, frame1, s.padded);
 }
 
+// One cursor slot for each animated velocity_chained track of `views`, pointed to by
+// its cache.
+template <class Cache, class Slot>
+void give_cursor_slots(const std::vector<codec::TrackView>& views, std::vector<Cache>& caches,
+                       std::vector<Slot>& slots) {
+  size_t chained = 0;
+  for (const codec::TrackView& view : views) chained += chained_animated(view) ? 1 : 0;
+  slots.assign(chained, Slot{});
+  size_t next = 0;
+  for (size_t j = 0; j < views.size(); ++j)
+    caches[j].chain = chained_animated(views[j]) ? &slots[next++] : nullptr;
+}
+
 }  // namespace
 }  // namespace runtime
 
@@ -143,9 +157,12 @@ void Context::State::invalidate() {
     fill(f1, joints, 0);
     fill(f1 + joints, padded - joints, kNever);
   }
-  for (RotationCache& cache : rotation_caches) cache = RotationCache{};
+  for (RotationCache& cache : rotation_caches) cache.segment = RotationSegment{};
   for (auto* caches : {&translation_caches, &scale_caches})
-    for (VectorCache& cache : *caches) cache = VectorCache{};
+    for (VectorCache& cache : *caches) cache.segment = VectorSegment{};
+  for (auto& chain : rotation_chains) chain.reset();
+  for (auto* chains : {&translation_chains, &scale_chains})
+    for (auto& chain : *chains) chain.reset();
   fresh_rotation = fresh_translation = fresh_scale = FreshFrames{};
 }
 
@@ -249,6 +266,9 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
   s.rotation_caches.resize(s.joints);
   s.translation_caches.resize(s.joints);
   s.scale_caches.resize(s.joints);
+  give_cursor_slots(s.views.rotation, s.rotation_caches, s.rotation_chains);
+  give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
+  give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.stale_lanes.resize(s.padded);
   s.invalidate();
 }

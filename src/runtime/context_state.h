@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "runtime/segment_fetch.h"
@@ -65,9 +66,13 @@ struct Context::State {
 
   runtime::TrackViews views;  // validated once, at construction
   runtime::FreshFrames fresh_rotation, fresh_translation, fresh_scale;
-  // Per joint, what each track's last fetch left (segment, chained cursor).
+  // Per joint, what each track's last fetch left (segment, chained cursor slot), and
+  // the cursors of the animated velocity_chained tracks (sized once: the caches
+  // point into them).
   std::vector<runtime::RotationCache> rotation_caches;
   std::vector<runtime::VectorCache> translation_caches, scale_caches;
+  std::vector<std::optional<codec::RotationChainCursor>> rotation_chains;
+  std::vector<std::optional<codec::VectorChainCursor>> translation_chains, scale_chains;
   std::vector<uint32_t> stale_lanes;  // scratch of find_stale
 
   // Refreshes every stale lane for `frame` and sets args.frame/frac.

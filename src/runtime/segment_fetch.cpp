@@ -33,8 +33,10 @@ RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationC
   switch (view.codec) {
     case Codec::velocity:
       return codec::decode_velocity_key(view, key);
-    case Codec::velocity_chained:
-      return codec::chained_rotation_segment(view, key, cache.chain);
+    case Codec::velocity_chained: {
+      std::optional<codec::RotationChainCursor> from_anchor;
+      return codec::chained_rotation_segment(view, key, cache.chain ? *cache.chain : from_anchor);
+    }
     case Codec::expmap:
       return codec::decode_expmap_key(view, key);
     case Codec::keyframe:
@@ -86,8 +88,10 @@ void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t fr
 
 void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache) {
   VectorSegment s;
+  std::optional<codec::VectorChainCursor> from_anchor;
   if (view.header.kind == TrackKind::animated && view.codec == Codec::velocity_chained)
-    s = codec::chained_vector_segment(view, key_of(view, frame, cache.segment), cache.chain);
+    s = codec::chained_vector_segment(view, key_of(view, frame, cache.segment),
+                                      cache.chain ? *cache.chain : from_anchor);
   else if (view.header.kind == TrackKind::bind)
     s = constant_vector(bind);
   else
@@ -98,9 +102,10 @@ void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t fram
 
 const codec::RotationChainCursor& fetch_chained_rotation(const codec::TrackView& view, uint32_t frame,
                                                          RotationCache& cache) {
-  const std::optional<uint32_t> last = cache.chain ? std::optional<uint32_t>(cache.chain->key) : std::nullopt;
-  codec::move_cursor(view, key_holding(view, frame, last), cache.chain);
-  return *cache.chain;
+  std::optional<codec::RotationChainCursor>& chain = *cache.chain;
+  const std::optional<uint32_t> last = chain ? std::optional<uint32_t>(chain->key) : std::nullopt;
+  codec::move_cursor(view, key_holding(view, frame, last), chain);
+  return *chain;
 }
 
 RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame) {

@@ -27,16 +27,19 @@ struct TrackViews {
 TrackViews validated_track_views(const CompressedClip& clip);
 
 // What a Context keeps of one track between calls: the last segment fetched and,
-// for velocity_chained, the cursor its decoder continues from. When the next frame
-// lies in the very next segment its key is the next one (no search), and a chained
-// track takes one step from the cursor instead of starting at an anchor.
+// for an animated velocity_chained track, the slot of the cursor its decoder
+// continues from (the Context owns the slots, one per such track: most tracks are
+// constant and need none). When the next frame lies in the very next segment its key
+// is the next one (no search), and a chained track takes one step from its cursor
+// instead of starting at an anchor. Without a slot a chained track is decoded from
+// its anchor every time.
 struct RotationCache {
   RotationSegment segment;
-  std::optional<codec::RotationChainCursor> chain;
+  std::optional<codec::RotationChainCursor>* chain = nullptr;
 };
 struct VectorCache {
   VectorSegment segment;
-  std::optional<codec::VectorChainCursor> chain;
+  std::optional<codec::VectorChainCursor>* chain = nullptr;
 };
 
 // Sets cache.segment to the segment of `frame`.
@@ -44,8 +47,9 @@ void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t fr
 void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache);
 
 // An animated velocity_chained rotation track, whose decoder the runtime drives
-// directly: fetch_chained_rotation moves cache.chain to the key of `frame` (playing
-// forward, the next key, found without a search) and leaves cache.segment as it was.
+// directly: fetch_chained_rotation moves the cursor in cache.chain (which must be
+// set) to the key of `frame` (playing forward, the next key, found without a search)
+// and leaves cache.segment as it was.
 inline bool chained_animated(const codec::TrackView& view) {
   return view.codec == Codec::velocity_chained && view.header.kind == TrackKind::animated;
 }
