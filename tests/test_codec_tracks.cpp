@@ -195,7 +195,8 @@ TEST(CodecTracks, ChainCursorsDecodeLikeTheEncoderInAnyOrder) {
 TEST(CodecTracks, ACursorThatFailsToDecodeIsDropped) {
   const uint32_t samples = 300;
   const std::vector<uint32_t> frames = every_nth(samples, 2);
-  codec::RotationTrackInput in = input_for(wavy_track(samples, 3), frames, {{16, 13, 0}});
+  const std::vector<Quatd> q = wavy_track(samples, 3);  // (the input refers to it)
+  codec::RotationTrackInput in = input_for(q, frames, {{16, 13, 0}});
   in.anchor_keys = 32;
   const codec::EncodedTrack track = codec::encode_rotation_track(Codec::velocity_chained, in);
   const std::span<const uint8_t> original = track.const_bytes();
@@ -203,7 +204,7 @@ TEST(CodecTracks, ACursorThatFailsToDecodeIsDropped) {
   for (size_t bit = original.size() * 8 / 2; bit < original.size() * 8; ++bit) {
     std::vector<uint8_t> bytes(original.begin(), original.end());
     bytes[bit / 8] ^= uint8_t(1u << (bit % 8));
-    const codec::TrackView view{track.header, track.frames, track.anchors, track.params,
+    const codec::TrackView view{track.header, track.frames, track.anchors,          track.params,
                                 bytes,        samples,      Codec::velocity_chained};
     std::optional<codec::RotationChainCursor> cursor;
     uint32_t failed_at = 0;
