@@ -100,10 +100,6 @@ Vec3d read_anchor_value(const TrackView& view, const grid::Layout& l, size_t anc
   return v;
 }
 
-Vec3d displacement(const Vector& g, double step) {
-  return {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
-}
-
 // Puts `cursor` at the anchor `anchor_index` (built in place, as for rotations).
 void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<VectorChainCursor>& cursor) {
   const grid::Layout l = grid::vector_layout(view.header);
@@ -112,7 +108,7 @@ void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<V
   c.next_anchor = anchor_index + 1;
   c.value = read_anchor_value(view, l, anchor_index);
   const Vector g = c.reader.next();
-  c.displacement = displacement(g, c.reader.step());
+  c.displacement = grid::scaled(g, c.reader.step());
 }
 
 // The next key inside an anchor's span: its value is where the key before ends.
@@ -120,7 +116,7 @@ void step(VectorChainCursor& c) {
   c.value = c.value + c.displacement;
   ++c.key;
   const Vector g = c.reader.next();
-  c.displacement = displacement(g, c.reader.step());
+  c.displacement = grid::scaled(g, c.reader.step());
 }
 
 // A cursor at the key of `s`, a decoded segment of this track (its block known).

@@ -206,9 +206,6 @@ size_t anchor_before(const TrackView& view, uint32_t key) {
   if (view.anchors.empty() || view.anchors[0] != 0)
     throw Error("decode: a velocity_chained track must have an anchor at key 0");
   const auto it = std::upper_bound(view.anchors.begin(), view.anchors.end(), key) - 1;
-  if (*it % kChainedBlockKeys != 0)
-    throw Error("decode: velocity-chained track: anchor key " + std::to_string(*it) +
-                " does not start a block");
   return size_t(it - view.anchors.begin());
 }
 

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "codec/codecs.h"
+#include "vela/math.h"
 #include "vela/quantize.h"
 
 namespace vela::codec::grid {
@@ -30,6 +31,11 @@ namespace vela::codec::grid {
 struct Vector {
   int64_t n[3] = {0, 0, 0};
 };
+
+// What a grid vector stands for: N · step, per component (as every decoder computes it).
+inline Vec3d scaled(const Vector& g, double step) {
+  return {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
+}
 
 // The grid step of a block: the track's, doubled `coarsening` times.
 double block_step(double track_step, int coarsening);  // coarsening in [0, 3]
@@ -61,7 +67,7 @@ std::vector<uint32_t> choose_anchors(std::span<const uint32_t> frames, uint32_t 
                                      double every_frames);
 
 // The anchor at or before `key` (its index in view.anchors); throws if key 0 has
-// none or that anchor does not start a block.
+// none. (A Reader built at an anchor checks that it starts a block.)
 size_t anchor_before(const TrackView& view, uint32_t key);
 
 // The coarsening of `block` (0 where the list is short).

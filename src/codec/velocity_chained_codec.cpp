@@ -40,13 +40,6 @@ constexpr double kHalfTurn = 3.14159265358979323846;
 
 grid::Layout layout_of(const TrackHeader& h) { return grid::rotation_layout(h); }
 
-// The velocity a grid vector stands for, split into axis and angle (the loader's check).
-void split_velocity(const Vector& g, double step, Vec3d& vector, Vec3d& axis, double& angle) {
-  vector = {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
-  angle = std::sqrt(vector.x * vector.x + vector.y * vector.y + vector.z * vector.z);
-  axis = angle > 0 ? Vec3d{vector.x / angle, vector.y / angle, vector.z / angle} : Vec3d{1, 0, 0};
-}
-
 // The nearest grid point, or if that turns by more than π (a coarse grid near a
 // half turn), the one towards zero, which turns by no more than the velocity.
 Vector to_grid(Vec3d axis, double angle, double step) {
@@ -84,7 +77,7 @@ Chain run_chain(const RotationTrackInput& in, const std::vector<uint32_t>& ancho
         grid::block_step(track_step, grid::coarsening_of(in.block_coarsening, k / kChainedBlockKeys));
     const Vector& g = chain.velocities[k] = to_grid(axis, angle, step);
     // What the decoder will chain with (grid_vector below).
-    pose = chain_step(pose, {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step});
+    pose = chain_step(pose, grid::scaled(g, step));
   }
   return chain;
 }
@@ -96,7 +89,7 @@ Quatd read_anchor_pose(const TrackView& view, const grid::Layout& l, size_t anch
 
 // The velocity of `key` in radians; throws if it turns by more than half a turn.
 Vec3d grid_vector(const Vector& g, double step, uint32_t key) {
-  const Vec3d v{double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
+  const Vec3d v = grid::scaled(g, step);
   const double angle2 = v.x * v.x + v.y * v.y + v.z * v.z;
   if (!(angle2 <= kLargestAngle * kLargestAngle))
     throw Error("decode: velocity-chained track: key " + std::to_string(key) + " turns by " +
@@ -199,9 +192,7 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
 
 std::string velocity_chained_problem(const TrackView& view) {
   return grid::check_track(view, layout_of(view.header), [](uint32_t key, const Vector& g, double step) {
-    Vec3d vector, axis;
-    double angle = 0;
-    split_velocity(g, step, vector, axis, angle);
+    const double angle = length(grid::scaled(g, step));
     if (angle <= kLargestAngle) return std::string();
     return "key " + std::to_string(key) + " turns by " + std::to_string(angle) +
            " rad, more than half a turn";
