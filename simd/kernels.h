@@ -70,11 +70,46 @@ using SampleFn = void (*)(const SampleArgs&);
 using FindStaleFn = size_t (*)(const int32_t* frame0, const int32_t* frame1, size_t padded_count,
                                int32_t frame, uint32_t* stale_lanes);
 
+// Key crossings of velocity_chained rotation tracks, batched: lane l steps a track
+// from the key it leaves to the next one and computes the entered segment's
+// constants. In double, with the operations of codec/chain_math.h (chain_step) and
+// of the runtime's scalar write (axis, e = q ⊗ (axis, 0)) in the same order, so that
+// each lane's results are bit for bit the scalar ones: the chain is the file
+// format's arithmetic. Structure of arrays, 64-byte aligned; the kernel computes
+// lanes [0, count) rounded up to the ISA's double width (up to kLanes: lanes past
+// `count` must hold finite values, and their results are ignored). Left
+// uninitialized: callers fill what they use.
+struct ChainCrossings {
+  static constexpr size_t kLanes = 16;
+  size_t count;
+  // In: the pose at the key left and that key's rotation vector (radians); the
+  // entered key's rotation vector and its segment's length in frames (>= 1).
+  alignas(64) double pose[4][kLanes];  // x y z w; out: the pose at the entered key
+  alignas(64) double left[3][kLanes];
+  alignas(64) double entered[3][kLanes];
+  alignas(64) double frames[kLanes];
+  // Out, as RotationStreams holds them: a = q, b = e, c = axis, rate = speed / 2.
+  alignas(64) float a[4][kLanes];
+  alignas(64) float b[4][kLanes];
+  alignas(64) float c[3][kLanes];
+  alignas(64) float rate[kLanes];
+};
+using ChainCrossFn = void (*)(ChainCrossings& crossings);
+
+// The frames [from, until) inside every lane's [frame0, frame1): the largest frame0
+// and the smallest frame1 of `padded_count` lanes (a multiple of kBlock).
+struct FrameWindow {
+  int32_t from = 0, until = 0;
+};
+using FrameWindowFn = FrameWindow (*)(const int32_t* frame0, const int32_t* frame1, size_t padded_count);
+
 struct KernelTable {
   size_t width = 1;                 // joints per step
   SampleFn soa[kNumVariants] = {};  // indexed by Variant
   SampleFn aos[kNumVariants] = {};
   FindStaleFn find_stale = nullptr;
+  ChainCrossFn cross_chained_keys = nullptr;
+  FrameWindowFn frame_window = nullptr;
 };
 
 template <class Tag>
@@ -86,6 +121,8 @@ struct Kernels {
   static void sample(const SampleArgs& args);
   static size_t find_stale(const int32_t* frame0, const int32_t* frame1, size_t padded_count, int32_t frame,
                            uint32_t* stale_lanes);
+  static void cross_chained_keys(ChainCrossings& crossings);
+  static FrameWindow frame_window(const int32_t* frame0, const int32_t* frame1, size_t padded_count);
 };
 
 extern template struct Kernels<ScalarTag>;

@@ -14,6 +14,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "simd/chain_crossings_impl.h"
 #include "simd/kernels.h"
 #include "simd/polynomials.h"
 
@@ -227,6 +228,23 @@ size_t Kernels<Tag>::find_stale(const int32_t* frame0, const int32_t* frame1, si
 }
 
 template <class Tag>
+void Kernels<Tag>::cross_chained_keys(ChainCrossings& crossings) {
+  using O = typename OpsFor<Tag>::type;
+  for (size_t i = 0; i < crossings.count; i += O::double_width) impl::cross_lanes<O>(crossings, i);
+}
+
+template <class Tag>
+FrameWindow Kernels<Tag>::frame_window(const int32_t* frame0, const int32_t* frame1, size_t padded_count) {
+  using O = typename OpsFor<Tag>::type;
+  typename O::I from = O::load_int(frame0), until = O::load_int(frame1);
+  for (size_t i = O::width; i < padded_count; i += O::width) {
+    from = O::max_int(from, O::load_int(frame0 + i));
+    until = O::min_int(until, O::load_int(frame1 + i));
+  }
+  return {O::reduce_max(from), O::reduce_min(until)};
+}
+
+template <class Tag>
 const KernelTable& Kernels<Tag>::table() {
   using O = typename OpsFor<Tag>::type;
 #define VELA_KERNELS_ROW(aos)                                                         \
@@ -236,7 +254,8 @@ const KernelTable& Kernels<Tag>::table() {
         &sample<Variant::onlerp, aos>, &sample<Variant::expmap_poly, aos>,            \
         &sample<Variant::expmap_sincos, aos>, &sample<Variant::nlerp, aos>            \
   }
-  static constexpr KernelTable kTable{O::width, VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true), &find_stale};
+  static constexpr KernelTable kTable{O::width,    VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true),
+                                      &find_stale, &cross_chained_keys,     &frame_window};
 #undef VELA_KERNELS_ROW
   return kTable;
 }

@@ -14,12 +14,27 @@ namespace vela::simd {
 
 struct ScalarOps {
   using F = float;
+  using I = int32_t;
   static constexpr size_t width = 1;
 
   static F load(const float* p) { return *p; }
+  static I load_int(const int32_t* p) { return *p; }
+  static I max_int(I a, I b) { return a < b ? b : a; }
+  static I min_int(I a, I b) { return b < a ? b : a; }
+  static int32_t reduce_max(I v) { return v; }
+  static int32_t reduce_min(I v) { return v; }
   static void store(float* p, F v) { *p = v; }
   static void store_aligned(float* p, F v) { *p = v; }
   static F splat(float v) { return v; }
+
+  using D = double;
+  static constexpr size_t double_width = 1;
+  static D load_double(const double* p) { return *p; }
+  static void store_double(double* p, D v) { *p = v; }
+  static D splat_double(double v) { return v; }
+  static D sqrt_double(D x) { return std::sqrt(x); }
+  static D select_positive(D x, D if_positive, D otherwise) { return x > 0.0 ? if_positive : otherwise; }
+  static void store_as_float(float* p, D v) { *p = float(v); }
   static F fma(F a, F b, F c) { return a * b + c; }
   static F sqrt(F x) { return std::sqrt(x); }
   static F max(F a, F b) { return a > b ? a : b; }

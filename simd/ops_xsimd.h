@@ -24,9 +24,71 @@ struct XsimdOps {
 
   static F load(const float* p) { return F::load_aligned(p); }
   static I load_int(const int32_t* p) { return I::load_aligned(p); }
+  static I max_int(const I& a, const I& b) { return xsimd::select(a < b, b, a); }
+  static I min_int(const I& a, const I& b) { return xsimd::select(b < a, b, a); }
+  // The largest / smallest lane: halving in registers where the ISA has signed
+  // 32-bit max/min (SSE4.1 on), else through memory.
+  static int32_t reduce_max(const I& v) {
+#if defined(__AVX512F__)
+    if constexpr (width == 16) return _mm512_reduce_max_epi32(v);
+#endif
+#if defined(__AVX2__)
+    if constexpr (width == 8) {
+      __m128i m = _mm_max_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+      m = _mm_max_epi32(m, _mm_shuffle_epi32(m, 0x4E));
+      return _mm_cvtsi128_si32(_mm_max_epi32(m, _mm_shuffle_epi32(m, 0xB1)));
+    }
+#endif
+    alignas(64) int32_t lanes[width];
+    v.store_aligned(lanes);
+    int32_t r = lanes[0];
+    for (size_t l = 1; l < width; ++l) r = lanes[l] > r ? lanes[l] : r;
+    return r;
+  }
+  static int32_t reduce_min(const I& v) {
+#if defined(__AVX512F__)
+    if constexpr (width == 16) return _mm512_reduce_min_epi32(v);
+#endif
+#if defined(__AVX2__)
+    if constexpr (width == 8) {
+      __m128i m = _mm_min_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+      m = _mm_min_epi32(m, _mm_shuffle_epi32(m, 0x4E));
+      return _mm_cvtsi128_si32(_mm_min_epi32(m, _mm_shuffle_epi32(m, 0xB1)));
+    }
+#endif
+    alignas(64) int32_t lanes[width];
+    v.store_aligned(lanes);
+    int32_t r = lanes[0];
+    for (size_t l = 1; l < width; ++l) r = lanes[l] < r ? lanes[l] : r;
+    return r;
+  }
   static void store(float* p, const F& v) { v.store_unaligned(p); }
   static void store_aligned(float* p, const F& v) { v.store_aligned(p); }
   static F splat(float v) { return F(v); }
+
+  // Doubles, for the chained key crossings (chain_crossings_impl.h): only the IEEE
+  // operations + − × ÷ √, never fused (-ffp-contract=off), so each lane rounds as
+  // scalar double code does.
+  using D = xsimd::batch<double, A>;
+  static constexpr size_t double_width = D::size;
+  static D load_double(const double* p) { return D::load_aligned(p); }
+  static void store_double(double* p, const D& v) { v.store_aligned(p); }
+  static D splat_double(double v) { return D(v); }
+  static D sqrt_double(const D& x) { return xsimd::sqrt(x); }
+  static D select_positive(const D& x, const D& if_positive, const D& otherwise) {
+    return xsimd::select(x > D(0.0), if_positive, otherwise);
+  }
+  // double_width floats at p (64-byte aligned + a multiple of double_width), each
+  // rounded to nearest as float(double) does.
+  static void store_as_float(float* p, const D& v) {
+#if defined(__AVX512F__)
+    if constexpr (double_width == 8) return _mm256_store_ps(p, _mm512_cvtpd_ps(v));
+#endif
+#if defined(__AVX__)
+    if constexpr (double_width == 4) return _mm_store_ps(p, _mm256_cvtpd_ps(v));
+#endif
+    if constexpr (double_width == 2) _mm_storel_pi(reinterpret_cast<__m64*>(p), _mm_cvtpd_ps(v));
+  }
 
   // a·b + c, fused where the ISA has it (xsimd 8.1's avx512 fma is not fused
   // under -ffp-contract=off, so the intrinsics are called directly).

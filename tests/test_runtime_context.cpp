@@ -94,7 +94,8 @@ TEST(RuntimeContext, CachedSegmentsNeverChangeTheResult) {
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> any(0.0, d);
     for (int i = 0; i < 60; ++i) times.push_back(any(rng));  // seeks
-    for (const Isa isa : {Isa::scalar, best_isa()}) {
+    for (const Isa isa : kIsas) {  // (each ISA batches chained crossings in its own lanes)
+      if (!isa_supported(isa)) continue;
       Context playing(clip, default_variant(codec), isa);
       std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
       for (const double t : times) {

@@ -55,11 +55,14 @@ for l in annotate.splitlines():
 # Where the instructions go: the per-ISA kernels (arithmetic, loads, stores of every
 # joint), the stale-lane search, the refresh loop, and the scalar segment decoding
 # done when a track crosses a key (everything else).
-groups = {"kernel sample (all joints)": 0, "kernel find_stale": 0, "Context::State::prepare": 0,
+groups = {"kernel sample (all joints)": 0, "kernel find_stale + frame_window": 0,
+          "kernel cross_chained_keys (batched chain steps)": 0, "Context::State::prepare": 0,
           "key crossings: segment decode + other": 0}
 for count, name in rows:
-    if "simd::Kernels<" in name and "::find_stale" in name:
-        groups["kernel find_stale"] += count
+    if "simd::Kernels<" in name and ("::find_stale" in name or "::frame_window" in name):
+        groups["kernel find_stale + frame_window"] += count
+    elif "::cross_chained_keys" in name or "simd::impl::cross_lanes" in name:
+        groups["kernel cross_chained_keys (batched chain steps)"] += count
     elif "simd::Kernels<" in name:
         groups["kernel sample (all joints)"] += count
     elif "Context::State::prepare" in name:

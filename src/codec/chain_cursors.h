@@ -20,6 +20,13 @@
 
 namespace vela::codec {
 
+// A rotation velocity v as a unit axis (x if it is zero) and an angle |v|, as every
+// decoder of velocity_chained splits it (simd/chain_crossings_impl.h in lanes).
+inline void velocity_axis_angle(const Vec3d& v, Vec3d& axis, double& angle) {
+  angle = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+  axis = angle > 0 ? Vec3d{v.x / angle, v.y / angle, v.z / angle} : Vec3d{1, 0, 0};
+}
+
 // A rotation track at `key`: the reader has just read the key's velocity.
 struct RotationChainCursor {
   explicit RotationChainCursor(const grid::Reader& r) : reader(r) {}
@@ -33,11 +40,39 @@ struct RotationChainCursor {
   Vec3d vector;            // the key's grid velocity, in radians
 
   // The velocity as a unit axis (x if it is zero) and an angle in [0, π].
-  void axis_angle(Vec3d& axis, double& angle) const {
-    angle = std::sqrt(vector.x * vector.x + vector.y * vector.y + vector.z * vector.z);
-    axis = angle > 0 ? Vec3d{vector.x / angle, vector.y / angle, vector.z / angle} : Vec3d{1, 0, 0};
-  }
+  void axis_angle(Vec3d& axis, double& angle) const { velocity_axis_angle(vector, axis, angle); }
 };
+
+// A velocity's angle never exceeds π (shortest path); grid rounding can add a
+// little, anything beyond this is a corrupt track.
+inline constexpr double kLargestAngle = 3.15;
+
+// A rotation velocity N · step read at `key`: throws vela::Error if it turns by
+// more than kLargestAngle.
+[[noreturn]] void throw_velocity_beyond_half_turn(uint32_t key, double angle);
+inline Vec3d checked_velocity(const grid::Vector& g, double step, uint32_t key) {
+  const Vec3d v = grid::scaled(g, step);
+  const double angle2 = v.x * v.x + v.y * v.y + v.z * v.z;
+  if (!(angle2 <= kLargestAngle * kLargestAngle)) [[unlikely]]
+    throw_velocity_beyond_half_turn(key, std::sqrt(angle2));
+  return v;
+}
+
+// Whether one plain step takes `c` to `key`: it is the next key and no anchor
+// restarts the chain there.
+inline bool steps_to(const TrackView& view, const RotationChainCursor& c, uint32_t key) {
+  return c.key + 1 == key && !(c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == key);
+}
+
+// One step's reading half: moves `c` to its next key and reads that key's velocity,
+// leaving `pose` at the key before. The caller must then set pose = chain_step(old
+// pose, old vector) (the step in velocity_chained_codec.cpp does; the runtime batches
+// it across tracks). Throws like checked_velocity; the cursor must be dropped then.
+inline void read_next_velocity(RotationChainCursor& c) {
+  ++c.key;
+  const grid::Vector g = c.reader.next();  // (before step(): next() may enter a block on another grid)
+  c.vector = checked_velocity(g, c.reader.step(), c.key);
+}
 
 // A translation or scale track at `key`: the reader has just read its displacement.
 struct VectorChainCursor {

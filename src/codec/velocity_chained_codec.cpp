@@ -33,9 +33,6 @@ namespace {
 using grid::Vector;
 using namespace velocity_detail;
 
-// A velocity's angle never exceeds π (shortest path); grid rounding can add a
-// little, anything beyond this is a corrupt track.
-constexpr double kLargestAngle = 3.15;
 constexpr double kHalfTurn = 3.14159265358979323846;
 
 grid::Layout layout_of(const TrackHeader& h) { return grid::rotation_layout(h); }
@@ -76,7 +73,7 @@ Chain run_chain(const RotationTrackInput& in, const std::vector<uint32_t>& ancho
     const double step =
         grid::block_step(track_step, grid::coarsening_of(in.block_coarsening, k / kChainedBlockKeys));
     const Vector& g = chain.velocities[k] = to_grid(axis, angle, step);
-    // What the decoder will chain with (grid_vector below).
+    // What the decoder will chain with (checked_velocity, chain_cursors.h).
     pose = chain_step(pose, grid::scaled(g, step));
   }
   return chain;
@@ -85,16 +82,6 @@ Chain run_chain(const RotationTrackInput& in, const std::vector<uint32_t>& ancho
 Quatd read_anchor_pose(const TrackView& view, const grid::Layout& l, size_t anchor_index) {
   return quant::decode_smallest_three(view.reader().read(l.anchor_at(anchor_index), l.value_bits),
                                       view.header.bits[0]);
-}
-
-// The velocity of `key` in radians; throws if it turns by more than half a turn.
-Vec3d grid_vector(const Vector& g, double step, uint32_t key) {
-  const Vec3d v = grid::scaled(g, step);
-  const double angle2 = v.x * v.x + v.y * v.y + v.z * v.z;
-  if (!(angle2 <= kLargestAngle * kLargestAngle))
-    throw Error("decode: velocity-chained track: key " + std::to_string(key) + " turns by " +
-                std::to_string(std::sqrt(angle2)) + " rad, more than half a turn");
-  return v;
 }
 
 }  // namespace
@@ -132,15 +119,13 @@ void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<R
   c.next_anchor = anchor_index + 1;
   c.pose = read_anchor_pose(view, l, anchor_index);
   const Vector g = c.reader.next();  // (before step(): next() may enter a block on another grid)
-  c.vector = grid_vector(g, c.reader.step(), c.key);
+  c.vector = checked_velocity(g, c.reader.step(), c.key);
 }
 
 // The next key inside an anchor's span: its pose is where the key before ends.
 void step(RotationChainCursor& c) {
   c.pose = chain_step(c.pose, c.vector);
-  ++c.key;
-  const Vector g = c.reader.next();
-  c.vector = grid_vector(g, c.reader.step(), c.key);
+  read_next_velocity(c);
 }
 
 // A cursor at the key of `s`, a decoded segment of this track (its block known):
@@ -169,6 +154,11 @@ RotationSegment segment_at(const TrackView& view, const RotationChainCursor& c) 
 }
 
 }  // namespace
+
+void throw_velocity_beyond_half_turn(uint32_t key, double angle) {
+  throw Error("decode: velocity-chained track: key " + std::to_string(key) + " turns by " +
+              std::to_string(angle) + " rad, more than half a turn");
+}
 
 void move_cursor(const TrackView& view, uint32_t key, std::optional<RotationChainCursor>& cursor) {
   walk_to(

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "codec/chain_math.h"
+#include "runtime/chain_crossings.h"
 #include "runtime/context_state.h"
 #include "runtime/frame_position.h"
 #include "runtime/segment_fetch.h"
@@ -25,7 +26,6 @@ AlignedBytes allocate_aligned(size_t bytes) {
 
 namespace {
 
-constexpr int32_t kNever = std::numeric_limits<int32_t>::max();
 constexpr size_t kRotationStreams = 17;  // a4 b4 c3 d3 rate frame0 frame1
 constexpr size_t kVectorStreams = 8;     // value3 velocity3 frame0 frame1
 constexpr size_t kStreams = kRotationStreams + 2 * kVectorStreams;
@@ -33,8 +33,6 @@ constexpr size_t kStreams = kRotationStreams + 2 * kVectorStreams;
 // Stream k starts at k·stride: a whole number of cache lines plus one, so that
 // streams of 1024·m joints do not all share their address modulo 4096.
 size_t stream_stride(size_t padded) { return (padded * 4 + 63) / 64 * 64 + 64; }
-
-int32_t to_frame(uint32_t frame) { return frame >= uint32_t(kNever) ? kNever : int32_t(frame); }
 
 void fill(float* p, size_t n, float v) {
   for (size_t i = 0; i < n; ++i) p[i] = v;
@@ -63,8 +61,8 @@ void write_velocity(RotationStore& r, size_t j, const Quatd& q, const Vec3d& axi
 void write_rotation(Context::State& s, size_t j, const RotationSegment& seg) {
   RotationStore& r = s.rotation;
   const Codec codec = s.clip->codec;
-  r.frame0[j] = to_frame(seg.frame0);
-  r.frame1[j] = to_frame(seg.frame1);
+  r.frame0[j] = stream_frame(seg.frame0);
+  r.frame1[j] = stream_frame(seg.frame1);
   if (codec == Codec::expmap) {
     for (int c = 0; c < 3; ++c) {
       r.c[c][j] = float(seg.v0[c]);
@@ -90,8 +88,8 @@ void write_rotation(Context::State& s, size_t j, const RotationSegment& seg) {
 void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& view,
                             const codec::RotationChainCursor& c) {
   const uint32_t frame0 = view.frames[c.key], frame1 = view.frames[c.key + 1];
-  r.frame0[j] = to_frame(frame0);
-  r.frame1[j] = to_frame(frame1);
+  r.frame0[j] = stream_frame(frame0);
+  r.frame1[j] = stream_frame(frame1);
   Vec3d axis;
   double angle = 0;
   c.axis_angle(axis, angle);
@@ -99,34 +97,33 @@ void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& 
 }
 
 void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
-  v.frame0[j] = to_frame(seg.frame0);
-  v.frame1[j] = to_frame(seg.frame1);
+  v.frame0[j] = stream_frame(seg.frame0);
+  v.frame1[j] = stream_frame(seg.frame1);
   for (int c = 0; c < 3; ++c) {
     v.value[c][j] = float(seg.value[c]);
     v.velocity[c][j] = float(seg.velocity[c]);
   }
 }
 
-// The frames for which no lane of (frame0, frame1) is stale (padding lanes never are).
-FreshFrames fresh_frames(const int32_t* frame0, const int32_t* frame1, size_t padded) {
-  FreshFrames f{std::numeric_limits<int32_t>::min(), kNever};
-  for (size_t j = 0; j < padded; ++j) {
-    f.from = std::max(f.from, frame0[j]);
-    f.until = std::min(f.until, frame1[j]);
-  }
-  return f;
-}
-
 // Calls load(j) for every real joint whose lane in (frame0, frame1) is stale, unless
-// `fresh` shows there is none; then updates `fresh`.
-template <class Load>
+// `fresh` shows there is none, then finish() (also if a load throws: it completes
+// what the loads before left to it); then updates `fresh`.
+template <class Load, class Finish>
 void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame0, const int32_t* frame1,
-                     int32_t frame, Load load) {
+                     int32_t frame, Load load, Finish finish) {
   if (fresh.contains(frame)) return;
   const size_t found = s.kernels->find_stale(frame0, frame1, s.padded, frame, s.stale_lanes.data());
-  for (size_t k = 0; k < found; ++k)
-    if (s.stale_lanes[k] < s.joints) load(s.stale_lanes[k]);
-  fresh = fresh_frames(frame0, frame1, s.padded);
+  try {
+    for (size_t k = 0; k < found; ++k)
+      if (s.stale_lanes[k] < s.joints) load(s.stale_lanes[k]);
+  } catch (...) {
+    finish();
+    throw;
+  }
+  finish();
+  // The frames for which no lane is stale (padding lanes never are).
+  const simd::FrameWindow w = s.kernels->frame_window(frame0, frame1, s.padded);
+  fresh = FreshFrames{w.from, w.until};
 }
 
 // One cursor slot for each animated velocity_chained track of `views`, pointed to by
@@ -155,7 +152,7 @@ void Context::State::invalidate() {
   }
   for (int32_t* f1 : {rotation.frame1, translation.frame1, scale.frame1}) {
     fill(f1, joints, 0);
-    fill(f1 + joints, padded - joints, kNever);
+    fill(f1 + joints, padded - joints, kNeverFrame);
   }
   for (RotationCache& cache : rotation_caches) cache.segment = RotationSegment{};
   for (auto* caches : {&translation_caches, &scale_caches})
@@ -170,26 +167,41 @@ void Context::State::prepare(double time) {
   const FramePosition pos = frame_position(*clip, time);
   const int32_t frame = int32_t(pos.frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
-  refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, [&](size_t j) {
+  ChainCrossingBatch crossings;
+  const auto flush_crossings = [&] { crossings.flush(*kernels, rotation); };
+  const auto refresh_rotation = [&](size_t j) {
     RotationCache& cache = rotation_caches[j];
     const codec::TrackView& view = views.rotation[j];
     if (chained_animated(view)) {
+      if (crossings.add(view, *cache.chain, pos.frame, j, rotation)) {
+        if (crossings.full()) flush_crossings();
+        return;
+      }
       write_chained_rotation(rotation, j, view, fetch_chained_rotation(view, pos.frame, cache));
       return;
     }
     fetch_rotation(view, bind[j].rotation, pos.frame, cache);
     write_rotation(*this, j, cache.segment);
-  });
-  refresh_channel(*this, fresh_translation, translation.frame0, translation.frame1, frame, [&](size_t j) {
-    VectorCache& cache = translation_caches[j];
-    fetch_vector(views.translation[j], bind[j].translation, pos.frame, cache);
-    write_vector(translation, j, cache.segment);
-  });
-  refresh_channel(*this, fresh_scale, scale.frame0, scale.frame1, frame, [&](size_t j) {
-    VectorCache& cache = scale_caches[j];
-    fetch_vector(views.scale[j], bind[j].scale, pos.frame, cache);
-    write_vector(scale, j, cache.segment);
-  });
+  };
+  const auto nothing = [] {};
+  refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, refresh_rotation,
+                  flush_crossings);
+  refresh_channel(
+      *this, fresh_translation, translation.frame0, translation.frame1, frame,
+      [&](size_t j) {
+        VectorCache& cache = translation_caches[j];
+        fetch_vector(views.translation[j], bind[j].translation, pos.frame, cache);
+        write_vector(translation, j, cache.segment);
+      },
+      nothing);
+  refresh_channel(
+      *this, fresh_scale, scale.frame0, scale.frame1, frame,
+      [&](size_t j) {
+        VectorCache& cache = scale_caches[j];
+        fetch_vector(views.scale[j], bind[j].scale, pos.frame, cache);
+        write_vector(scale, j, cache.segment);
+      },
+      nothing);
   args.frame = frame;
   args.frac = float(pos.frac);
 }

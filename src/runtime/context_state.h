@@ -4,6 +4,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -23,6 +24,12 @@ struct AlignedDelete {
 };
 using AlignedBytes = std::unique_ptr<std::byte[], AlignedDelete>;
 AlignedBytes allocate_aligned(size_t bytes);
+
+// A frame as the frame0/frame1 streams hold it: past int32 (kForever) is "never".
+inline constexpr int32_t kNeverFrame = std::numeric_limits<int32_t>::max();
+inline int32_t stream_frame(uint32_t frame) {
+  return frame >= uint32_t(kNeverFrame) ? kNeverFrame : int32_t(frame);
+}
 
 // Writable views of one track kind's streams (the kernels get const views).
 struct RotationStore {
