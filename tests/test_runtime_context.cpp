@@ -181,6 +181,44 @@ TEST(RuntimeContext, MalformedTracksAreRejectedAtConstruction) {
   }
 }
 
+// A clip built in memory is not checked value by value as a loaded file is: a
+// velocity_chained track corrupted past a half turn fails where playback reaches it.
+// The failure must repeat there (no half-stepped cursor taken for a good one), and
+// the Context must still play everything before it exactly as a fresh one.
+TEST(RuntimeContext, ACorruptChainedKeyFailsWhereItIsPlayedAndNowhereElse) {
+  const CompressedClip& good = testing::compressed_synthetic(Codec::velocity_chained);
+  std::vector<double> forward;  // 2.5 samples per source frame: mostly one step per crossing
+  for (uint32_t i = 0; i * 0.4 < good.num_samples; ++i) forward.push_back(i * 0.4 / good.sample_rate);
+  int failures_checked = 0;
+  for (size_t bit = good.payload.size() * 4; bit < good.payload.size() * 8 && failures_checked < 6; bit += 7) {
+    CompressedClip clip = good;
+    clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
+    for (const Isa isa : {Isa::scalar, best_isa()}) {
+      Context playing(clip, default_variant(clip.codec), isa);
+      std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+      size_t failed = forward.size();
+      for (size_t i = 0; i < forward.size() && failed == forward.size(); ++i) {
+        try {
+          sample(playing, forward[i], a);
+        } catch (const Error&) {
+          failed = i;
+        }
+      }
+      if (failed == forward.size() || failed == 0) continue;
+      ++failures_checked;
+      EXPECT_THROW(sample(playing, forward[failed], a), Error) << "bit " << bit << " " << isa_name(isa);
+      for (size_t i = 0; i < failed; ++i) {
+        sample(playing, forward[i], a);
+        Context fresh(clip, default_variant(clip.codec), isa);
+        sample(fresh, forward[i], b);
+        ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " " << isa_name(isa) << " t=" << forward[i];
+      }
+      EXPECT_THROW(sample(playing, forward[failed], a), Error) << "bit " << bit << " " << isa_name(isa);
+    }
+  }
+  EXPECT_GT(failures_checked, 0) << "no bit flip made playback fail";
+}
+
 TEST(RuntimeContext, VelaIsaSelectsOrRefuses) {
   const char* saved = std::getenv("VELA_ISA");
   const std::string keep = saved ? saved : "";

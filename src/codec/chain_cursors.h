@@ -132,6 +132,11 @@ std::optional<size_t> resumable(const TrackView& view, const Segment* previous, 
   return next_anchor;
 }
 
+// Puts `cursor` at the anchor `anchor_index` of an animated velocity_chained
+// rotation track (its stored pose, its first velocity), built in place. Throws
+// vela::Error if the anchor or its block is corrupt.
+void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<RotationChainCursor>& cursor);
+
 // Moves `cursor` to `key` of an animated velocity_chained track: forward from where it
 // is if no anchor lies between (the cursor must belong to this track), else from the
 // anchor at or before `key`. Throws vela::Error if `key` starts no segment.

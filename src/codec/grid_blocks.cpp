@@ -85,8 +85,6 @@ int64_t change_at(std::span<const Vector> values, std::span<const uint8_t> coars
 
 int BlockWidths::header_bits() const { return fresh ? kFreshHeaderBits : kHeaderBits; }
 
-double block_step(double track_step, int coarsening) { return track_step * double(1 << coarsening); }
-
 uint32_t Layout::keys_in_block(uint32_t block) const {
   return std::min(kChainedBlockKeys, records - block * kChainedBlockKeys);
 }

@@ -37,8 +37,9 @@ inline Vec3d scaled(const Vector& g, double step) {
   return {double(g.n[0]) * step, double(g.n[1]) * step, double(g.n[2]) * step};
 }
 
-// The grid step of a block: the track's, doubled `coarsening` times.
-double block_step(double track_step, int coarsening);  // coarsening in [0, 3]
+// The grid step of a block: the track's, doubled `coarsening` times (in [0, 3]).
+// (Inline: a chained crossing asks for it.)
+inline double block_step(double track_step, int coarsening) { return track_step * double(1 << coarsening); }
 
 // Where the parts of one track are, from its header.
 struct Layout {

@@ -109,19 +109,6 @@ EncodedTrack encode_velocity_chained_track(const RotationTrackInput& in, std::ve
 
 namespace {
 
-// Puts `cursor` at the anchor `anchor_index`: its stored pose and first velocity.
-// (Built in place: a seek restarts cursors often, and copying a just-built one
-// costs more than building it.)
-void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<RotationChainCursor>& cursor) {
-  const grid::Layout l = layout_of(view.header);
-  RotationChainCursor& c = cursor.emplace(view, l, anchor_index);
-  c.key = view.anchors[anchor_index];
-  c.next_anchor = anchor_index + 1;
-  c.pose = read_anchor_pose(view, l, anchor_index);
-  const Vector g = c.reader.next();  // (before step(): next() may enter a block on another grid)
-  c.vector = checked_velocity(g, c.reader.step(), c.key);
-}
-
 // The next key inside an anchor's span: its pose is where the key before ends.
 void step(RotationChainCursor& c) {
   c.pose = chain_step(c.pose, c.vector);
@@ -154,6 +141,18 @@ RotationSegment segment_at(const TrackView& view, const RotationChainCursor& c) 
 }
 
 }  // namespace
+
+// (Built in place: a seek restarts cursors often, and copying a just-built one
+// costs more than building it.)
+void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<RotationChainCursor>& cursor) {
+  const grid::Layout l = layout_of(view.header);
+  RotationChainCursor& c = cursor.emplace(view, l, anchor_index);
+  c.key = view.anchors[anchor_index];
+  c.next_anchor = anchor_index + 1;
+  c.pose = read_anchor_pose(view, l, anchor_index);
+  const Vector g = c.reader.next();  // (before step(): next() may enter a block on another grid)
+  c.vector = checked_velocity(g, c.reader.step(), c.key);
+}
 
 void throw_velocity_beyond_half_turn(uint32_t key, double angle) {
   throw Error("decode: velocity-chained track: key " + std::to_string(key) + " turns by " +

@@ -1,62 +1,95 @@
 #include "runtime/chain_crossings.h"
 
 #include <algorithm>
+#include <exception>
+#include <string>
+
+#include "codec/grid_blocks.h"
+#include "vela/error.h"
 
 namespace vela::runtime {
 
-bool ChainCrossingBatch::add(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& cursor,
-                             uint32_t frame, size_t joint, RotationStore& out) {
-  if (!cursor) return false;
-  codec::RotationChainCursor& c = *cursor;
-  const uint32_t key = c.key + 1;
-  const std::span<const uint32_t> frames = view.frames;
-  if (size_t(key) + 1 >= frames.size() || frame < frames[key] || frame >= frames[key + 1] ||
-      !codec::steps_to(view, c, key))
-    return false;
-  const size_t l = lanes_.count;
-  for (int i = 0; i < 4; ++i) lanes_.pose[i][l] = c.pose[i];
-  for (int i = 0; i < 3; ++i) lanes_.left[i][l] = c.vector[i];
+namespace {
+
+constexpr size_t kLanes = simd::ChainCrossings::kLanes;
+
+// Lane l's segment, as the scalar write_chained_rotation would write it.
+void write_segment(const simd::ChainCrossings& lanes, size_t l, const codec::TrackView& view, uint32_t key,
+                   size_t joint, RotationStore& out) {
+  for (int i = 0; i < 4; ++i) {
+    out.a[i][joint] = lanes.a[i][l];
+    out.b[i][joint] = lanes.b[i][l];
+  }
+  for (int i = 0; i < 3; ++i) out.c[i][joint] = lanes.c[i][l];
+  out.rate[joint] = lanes.rate[l];
+  out.frame0[joint] = stream_frame(view.frames[key]);
+  out.frame1[joint] = stream_frame(view.frames[key + 1]);
+}
+
+}  // namespace
+
+void ChainCrossingBatch::restart(const codec::TrackView& view,
+                                 std::optional<codec::RotationChainCursor>& slot, uint32_t key) {
+  if (size_t(key) + 1 >= view.frames.size())
+    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
   try {
-    codec::read_next_velocity(c);
+    codec::start_at_anchor(view, codec::grid::anchor_before(view, key), slot);
   } catch (...) {
-    cursor.reset();
+    slot.reset();
     throw;
   }
-  for (int i = 0; i < 3; ++i) lanes_.entered[i][l] = c.vector[i];
-  const uint32_t frame0 = frames[key], frame1 = frames[key + 1];
-  lanes_.frames[l] = frame1 > frame0 ? double(frame1 - frame0) : 1.0;  // as codec::segment_speed
-  out.frame0[joint] = stream_frame(frame0);
-  out.frame1[joint] = stream_frame(frame1);
-  cursors_[l] = &c;
-  joints_[l] = joint;
-  lanes_.count = l + 1;
-  return true;
+}
+
+size_t ChainCrossingBatch::stage(simd::ChainCrossings& lanes, size_t begin, size_t n,
+                                 std::exception_ptr* error) {
+  for (size_t l = 0; l < n; ++l) {
+    const Pending& p = pending_[begin + l];
+    codec::RotationChainCursor& c = **p.slot;
+    for (int i = 0; i < 4; ++i) lanes.pose[i][l] = c.pose[i];
+    for (int i = 0; i < 3; ++i) lanes.left[i][l] = c.vector[i];
+    try {
+      codec::read_next_velocity(c);
+    } catch (...) {
+      p.slot->reset();
+      *error = std::current_exception();
+      return l;
+    }
+    for (int i = 0; i < 3; ++i) lanes.entered[i][l] = c.vector[i];
+    const uint32_t frame0 = p.view->frames[c.key], frame1 = p.view->frames[c.key + 1];
+    lanes.frames[l] = frame1 > frame0 ? double(frame1 - frame0) : 1.0;  // as codec::segment_speed
+  }
+  return n;
 }
 
 void ChainCrossingBatch::flush(const simd::KernelTable& kernels, RotationStore& out) {
-  const size_t n = lanes_.count;
-  if (n == 0) return;
-  // The kernel computes whole double vectors (at most 8 lanes): the lanes past n get
-  // a copy of lane 0, finite values whose results are ignored.
-  for (size_t l = n; l < std::min(simd::ChainCrossings::kLanes, (n + 7) / 8 * 8); ++l) {
-    for (int i = 0; i < 4; ++i) lanes_.pose[i][l] = lanes_.pose[i][0];
-    for (int i = 0; i < 3; ++i) lanes_.left[i][l] = lanes_.left[i][0];
-    for (int i = 0; i < 3; ++i) lanes_.entered[i][l] = lanes_.entered[i][0];
-    lanes_.frames[l] = lanes_.frames[0];
-  }
-  kernels.cross_chained_keys(lanes_);
-  for (size_t l = 0; l < n; ++l) {
-    codec::RotationChainCursor& c = *cursors_[l];
-    c.pose = Quatd(lanes_.pose[0][l], lanes_.pose[1][l], lanes_.pose[2][l], lanes_.pose[3][l]);
-    const size_t j = joints_[l];
-    for (int i = 0; i < 4; ++i) {
-      out.a[i][j] = lanes_.a[i][l];
-      out.b[i][j] = lanes_.b[i][l];
+  // One per thread, hot in cache whichever Context runs, and zero at first: the
+  // lanes the kernel computes past `count` (whole double vectors) hold what an
+  // earlier step left or zeros, finite either way, as the kernel needs.
+  static thread_local simd::ChainCrossings lanes{};
+  while (!pending_.empty()) {
+    // One step for every pending track, kLanes at a time; the finished ones leave.
+    size_t kept = 0;
+    for (size_t begin = 0; begin < pending_.size(); begin += kLanes) {
+      const size_t n = std::min(kLanes, pending_.size() - begin);
+      std::exception_ptr error;
+      lanes.count = stage(lanes, begin, n, &error);
+      if (lanes.count > 0) kernels.cross_chained_keys(lanes);
+      for (size_t l = 0; l < lanes.count; ++l) {
+        Pending p = pending_[begin + l];
+        codec::RotationChainCursor& c = **p.slot;
+        c.pose = Quatd(lanes.pose[0][l], lanes.pose[1][l], lanes.pose[2][l], lanes.pose[3][l]);
+        if (--p.steps == 0)
+          write_segment(lanes, l, *p.view, c.key, p.joint, out);
+        else
+          pending_[kept++] = p;  // (kept <= begin + l: nothing unread is overwritten)
+      }
+      if (error) {
+        pending_.clear();
+        std::rethrow_exception(error);
+      }
     }
-    for (int i = 0; i < 3; ++i) out.c[i][j] = lanes_.c[i][l];
-    out.rate[j] = lanes_.rate[l];
+    pending_.resize(kept);
   }
-  lanes_.count = 0;
 }
 
 }  // namespace vela::runtime

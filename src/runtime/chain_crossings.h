@@ -1,15 +1,18 @@
-// Internal: sequential playback's key crossings of velocity_chained rotation tracks,
-// gathered during one refresh and stepped together in the ISA's double lanes
-// (simd::ChainCrossings, simd/chain_crossings_impl.h). Playing forward, almost every
-// crossing is one plain step from the key before: the track's grid reader reads the
-// next velocity (scalar: the fields' widths vary by block), and the chain step and
-// the segment's constants, the arithmetic, run several tracks at a time. Anything
-// else (a seek, an anchor, a cursor that is gone) is decoded alone, as before.
+// Internal: the key crossings of velocity_chained rotation tracks, gathered during
+// one refresh and stepped together in the ISA's double lanes (simd::ChainCrossings,
+// simd/chain_crossings_impl.h). Each track's grid reader reads its next velocity
+// (scalar: the fields' widths vary by block); the chain step and the segment's
+// constants, the arithmetic, run several tracks at a time. Playing forward a track
+// takes one step per crossing (two on a 120 Hz clip played at 60 Hz); a seek starts
+// each track at the anchor before its key and steps all of them together, so their
+// chains, each waiting on its previous step, overlap instead of running one after
+// the other.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <vector>
 
 #include "codec/chain_cursors.h"
 #include "runtime/context_state.h"
@@ -17,28 +20,56 @@
 
 namespace vela::runtime {
 
-// One refresh's batch (on the stack: nothing to keep between calls). Every crossing
-// added must be flushed before the streams are read, including when a later decode
-// throws: see Context::State::prepare.
+// A Context's (kept: its list is sized once, for every joint).
 class ChainCrossingBatch {
  public:
-  ChainCrossingBatch() { lanes_.count = 0; }
-  // Takes the crossing of `joint`'s chained rotation track to the segment holding
-  // `frame` if one plain step reaches it: reads the next key's velocity, writes the
-  // lane's frames into `out` and leaves its constants for flush(). Returns false
-  // (nothing done) otherwise. Throws vela::Error like the decoder, dropping the
-  // cursor.
-  bool add(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& cursor, uint32_t frame,
-           size_t joint, RotationStore& out);
-  bool full() const { return lanes_.count == simd::ChainCrossings::kLanes; }
-  // Steps every crossing added, completes its cursor and writes its segment's
-  // constants into `out`.
+  explicit ChainCrossingBatch(size_t joints) { pending_.reserve(joints); }
+
+  // Sets out `joint`'s animated chained rotation track for `key`: its cursor (in
+  // `slot`) stays if it can walk there, else it starts at the anchor before. If the
+  // cursor is at `key` already, returns false: the caller writes the segment from it.
+  // Else queues the steps for flush() and returns true. Throws vela::Error on a
+  // corrupt track (the cursor is dropped).
+  bool add(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& slot, uint32_t key,
+           size_t joint);
+  // Takes every queued step, all tracks in lanes together, and writes each track's
+  // segment (constants and frames) into `out`. If a track turns out corrupt, the
+  // steps begun are finished, its cursor dropped, the rest abandoned (their cursors
+  // stand at a key they hold, their lanes stay stale) and vela::Error thrown.
   void flush(const simd::KernelTable& kernels, RotationStore& out);
+  // Forgets what is queued (after an error elsewhere: every cursor holds its key).
+  void abandon() { pending_.clear(); }
 
  private:
-  simd::ChainCrossings lanes_;  // (uninitialized but for count)
-  codec::RotationChainCursor* cursors_[simd::ChainCrossings::kLanes];
-  size_t joints_[simd::ChainCrossings::kLanes];
+  // Starts `slot` at the anchor at or before `key` (none lies after it, up to key).
+  static void restart(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& slot,
+                      uint32_t key);
+  struct Pending {
+    std::optional<codec::RotationChainCursor>* slot;
+    const codec::TrackView* view;
+    size_t joint;
+    uint32_t steps;  // still to take
+  };
+  // One step for the lanes pending_[begin, begin + n); returns how many were staged
+  // (fewer than n if one throws: *error is set then).
+  size_t stage(simd::ChainCrossings& lanes, size_t begin, size_t n, std::exception_ptr* error);
+
+  std::vector<Pending> pending_;
 };
+
+// (Inline: sequential playback adds every crossing.)
+inline bool ChainCrossingBatch::add(const codec::TrackView& view,
+                                    std::optional<codec::RotationChainCursor>& slot, uint32_t key,
+                                    size_t joint) {
+  // As codec::walk_to: forward from the cursor if no anchor lies between (and `key`
+  // starts a segment: the next key does if it is not the track's last), else from
+  // the anchor at or before `key`.
+  const bool walks = slot && codec::can_walk(view.anchors, slot->key, slot->next_anchor, key) &&
+                     size_t(key) + 1 < view.frames.size();
+  if (!walks) restart(view, slot, key);
+  if (slot->key == key) return false;
+  pending_.push_back({&slot, &view, joint, key - slot->key});
+  return true;
+}
 
 }  // namespace vela::runtime

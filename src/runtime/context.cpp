@@ -106,18 +106,19 @@ void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
 }
 
 // Calls load(j) for every real joint whose lane in (frame0, frame1) is stale, unless
-// `fresh` shows there is none, then finish() (also if a load throws: it completes
-// what the loads before left to it); then updates `fresh`.
+// `fresh` shows there is none, then finish() (what the loads queued); then updates
+// `fresh`.
 template <class Load, class Finish>
 void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame0, const int32_t* frame1,
                      int32_t frame, Load load, Finish finish) {
   if (fresh.contains(frame)) return;
+  fresh = FreshFrames{};  // until this refresh completes: a load that throws leaves lanes changed
   const size_t found = s.kernels->find_stale(frame0, frame1, s.padded, frame, s.stale_lanes.data());
   try {
     for (size_t k = 0; k < found; ++k)
       if (s.stale_lanes[k] < s.joints) load(s.stale_lanes[k]);
   } catch (...) {
-    finish();
+    s.crossings->abandon();  // (what was queued stays stale, its cursors hold their keys)
     throw;
   }
   finish();
@@ -144,7 +145,11 @@ void give_cursor_slots(const std::vector<codec::TrackView>& views, std::vector<C
 
 using namespace runtime;
 
+Context::State::State() = default;
+Context::State::~State() = default;
+
 void Context::State::invalidate() {
+  if (crossings) crossings->abandon();
   // frame0 = 1 > frame1 = 0 is stale for every frame; padding lanes never are.
   for (int32_t* f0 : {rotation.frame0, translation.frame0, scale.frame0}) {
     fill(f0, joints, 1);
@@ -167,17 +172,15 @@ void Context::State::prepare(double time) {
   const FramePosition pos = frame_position(*clip, time);
   const int32_t frame = int32_t(pos.frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
-  ChainCrossingBatch crossings;
-  const auto flush_crossings = [&] { crossings.flush(*kernels, rotation); };
+  const auto flush_crossings = [&] { crossings->flush(*kernels, rotation); };
   const auto refresh_rotation = [&](size_t j) {
     RotationCache& cache = rotation_caches[j];
     const codec::TrackView& view = views.rotation[j];
     if (chained_animated(view)) {
-      if (crossings.add(view, *cache.chain, pos.frame, j, rotation)) {
-        if (crossings.full()) flush_crossings();
-        return;
-      }
-      write_chained_rotation(rotation, j, view, fetch_chained_rotation(view, pos.frame, cache));
+      std::optional<codec::RotationChainCursor>& slot = *cache.chain;
+      const uint32_t key =
+          key_holding(view, pos.frame, slot ? std::optional<uint32_t>(slot->key) : std::nullopt);
+      if (!crossings->add(view, slot, key, j)) write_chained_rotation(rotation, j, view, *slot);
       return;
     }
     fetch_rotation(view, bind[j].rotation, pos.frame, cache);
@@ -282,6 +285,7 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
   give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.stale_lanes.resize(s.padded);
+  s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
   s.invalidate();
 }
 

@@ -17,6 +17,7 @@
 namespace vela {
 
 namespace runtime {
+class ChainCrossingBatch;
 
 // 64-byte aligned bytes, freed with the matching aligned delete.
 struct AlignedDelete {
@@ -80,12 +81,16 @@ struct Context::State {
   std::vector<runtime::VectorCache> translation_caches, scale_caches;
   std::vector<std::optional<codec::RotationChainCursor>> rotation_chains;
   std::vector<std::optional<codec::VectorChainCursor>> translation_chains, scale_chains;
-  std::vector<uint32_t> stale_lanes;  // scratch of find_stale
+  std::vector<uint32_t> stale_lanes;                       // scratch of find_stale
+  std::unique_ptr<runtime::ChainCrossingBatch> crossings;  // the chained tracks' queued steps
 
   // Refreshes every stale lane for `frame` and sets args.frame/frac.
   void prepare(double time);
   // Marks every joint stale.
   void invalidate();
+
+  State();
+  ~State();
 };
 
 }  // namespace vela

@@ -13,14 +13,6 @@ namespace {
 RotationSegment constant_rotation(const Quatd& q) { return codec::constant_rotation_segment(q); }
 VectorSegment constant_vector(const Vec3d& v) { return codec::constant_vector_segment(v); }
 
-// The key of the animated segment holding `frame`, `last` the key fetched before (if
-// any). Playing forward, a crossing lands in the segment after it: no search.
-uint32_t key_holding(const codec::TrackView& view, uint32_t frame, std::optional<uint32_t> last) {
-  const bool in_next = last && frame >= view.frames[*last + 1] && size_t(*last) + 2 < view.frames.size() &&
-                       frame < view.frames[*last + 2];
-  return in_next ? *last + 1 : codec::segment_key(view.frames, frame);
-}
-
 // The same, after the cached segment (none if it is blank or constant).
 template <class Segment>
 uint32_t key_of(const codec::TrackView& view, uint32_t frame, const Segment& cached) {
@@ -98,14 +90,6 @@ void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t fram
     s = codec::decode_vector(view, frame, bind);
   if (view.header.kind == TrackKind::constant || s.frame1 == kForever) s = constant_vector(s.value);
   cache.segment = s;
-}
-
-const codec::RotationChainCursor& fetch_chained_rotation(const codec::TrackView& view, uint32_t frame,
-                                                         RotationCache& cache) {
-  std::optional<codec::RotationChainCursor>& chain = *cache.chain;
-  const std::optional<uint32_t> last = chain ? std::optional<uint32_t>(chain->key) : std::nullopt;
-  codec::move_cursor(view, key_holding(view, frame, last), chain);
-  return *chain;
 }
 
 RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame) {

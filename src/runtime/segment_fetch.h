@@ -47,14 +47,19 @@ void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t fr
 void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache);
 
 // An animated velocity_chained rotation track, whose decoder the runtime drives
-// directly: fetch_chained_rotation moves the cursor in cache.chain (which must be
-// set) to the key of `frame` (playing forward, the next key, found without a search)
-// and leaves cache.segment as it was.
+// directly (runtime/chain_crossings.h moves its cursor, in cache.chain).
 inline bool chained_animated(const codec::TrackView& view) {
   return view.codec == Codec::velocity_chained && view.header.kind == TrackKind::animated;
 }
-const codec::RotationChainCursor& fetch_chained_rotation(const codec::TrackView& view, uint32_t frame,
-                                                         RotationCache& cache);
+
+// The key of the animated segment holding `frame`, `last` the key fetched before (if
+// any). Playing forward, a crossing lands in the segment after it: no search.
+// (Inline: every key crossing asks.)
+inline uint32_t key_holding(const codec::TrackView& view, uint32_t frame, std::optional<uint32_t> last) {
+  const bool in_next = last && frame >= view.frames[*last + 1] && size_t(*last) + 2 < view.frames.size() &&
+                       frame < view.frames[*last + 2];
+  return in_next ? *last + 1 : codec::segment_key(view.frames, frame);
+}
 
 // The same on a clip, validating the track on every call (the reference sampler).
 RotationSegment fetch_rotation(const CompressedClip& clip, uint32_t joint, uint32_t frame);
