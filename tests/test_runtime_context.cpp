@@ -190,7 +190,8 @@ TEST(RuntimeContext, ACorruptChainedKeyFailsWhereItIsPlayedAndNowhereElse) {
   std::vector<double> forward;  // 2.5 samples per source frame: mostly one step per crossing
   for (uint32_t i = 0; i * 0.4 < good.num_samples; ++i) forward.push_back(i * 0.4 / good.sample_rate);
   int failures_checked = 0;
-  for (size_t bit = good.payload.size() * 4; bit < good.payload.size() * 8 && failures_checked < 6; bit += 7) {
+  for (size_t bit = good.payload.size() * 4; bit < good.payload.size() * 8 && failures_checked < 6;
+       bit += 7) {
     CompressedClip clip = good;
     clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
     for (const Isa isa : {Isa::scalar, best_isa()}) {
