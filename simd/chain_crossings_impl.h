@@ -8,8 +8,9 @@
 // runtime's scalar write computes them (context.cpp: axis_angle, segment_speed,
 // e = q ⊗ (axis, 0)). IEEE + − × ÷ √ round the same in a lane as in a scalar
 // register and nothing is fused (-ffp-contract=off), so the results are bit for bit
-// the scalar ones (tests/test_chain_crossings.cpp checks every ISA). Any change here
-// must be made there too: the chain is the file format's arithmetic.
+// the scalar ones (tests/test_chain_crossings.cpp checks every ISA). A change here
+// must be made in codec/chain_math.h and in the runtime's write_velocity too, and
+// the other way round: the chain is the file format's arithmetic.
 #pragma once
 
 #ifndef VELA_KERNEL_TU
@@ -58,7 +59,9 @@ inline QuatD<O> chain_step(const QuatD<O>& q, const typename O::D (&v)[3]) {
           O::select_positive(len, m.z * inv, zero), O::select_positive(len, m.w * inv, one)};
 }
 
-// Lanes [i, i + double_width) of `s`.
+// Lanes [i, i + double_width) of `s`. (A step that only leads to a later key, in a
+// seek, needs no constants; skipping them, with the tracks sorted so that whole
+// batches could, measured slower on 120 Hz clips and saved 4 % on seeks: not kept.)
 template <class O>
 inline void cross_lanes(ChainCrossings& s, size_t i) {
   using D = typename O::D;
@@ -67,6 +70,8 @@ inline void cross_lanes(ChainCrossings& s, size_t i) {
   const D left[3] = {O::load_double(s.left[0] + i), O::load_double(s.left[1] + i),
                      O::load_double(s.left[2] + i)};
   const QuatD<O> p = chain_step<O>(q, left);
+  const D pose[4] = {p.x, p.y, p.z, p.w};
+  for (int c = 0; c < 4; ++c) O::store_double(s.pose[c] + i, pose[c]);
   // The entered key's velocity as a unit axis (x if it is zero) and an angle.
   const D v[3] = {O::load_double(s.entered[0] + i), O::load_double(s.entered[1] + i),
                   O::load_double(s.entered[2] + i)};
@@ -77,10 +82,8 @@ inline void cross_lanes(ChainCrossings& s, size_t i) {
   const D speed = angle / O::load_double(s.frames + i);
   const D zero = O::splat_double(0.0);
   const QuatD<O> e = multiply<O>(p, {axis[0], axis[1], axis[2], zero});
-  const D pose[4] = {p.x, p.y, p.z, p.w};
   const D ev[4] = {e.x, e.y, e.z, e.w};
   for (int c = 0; c < 4; ++c) {
-    O::store_double(s.pose[c] + i, pose[c]);
     O::store_as_float(s.a[c] + i, pose[c]);
     O::store_as_float(s.b[c] + i, ev[c]);
   }

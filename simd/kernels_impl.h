@@ -11,6 +11,7 @@
 #error "simd/kernels_impl.h is for the per-ISA kernel translation units only"
 #endif
 
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
 
@@ -230,6 +231,7 @@ size_t Kernels<Tag>::find_stale(const int32_t* frame0, const int32_t* frame1, si
 template <class Tag>
 void Kernels<Tag>::cross_chained_keys(ChainCrossings& crossings) {
   using O = typename OpsFor<Tag>::type;
+  assert(crossings.count <= ChainCrossings::kLanes);
   for (size_t i = 0; i < crossings.count; i += O::double_width) impl::cross_lanes<O>(crossings, i);
 }
 

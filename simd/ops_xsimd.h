@@ -26,8 +26,8 @@ struct XsimdOps {
   static I load_int(const int32_t* p) { return I::load_aligned(p); }
   static I max_int(const I& a, const I& b) { return xsimd::select(a < b, b, a); }
   static I min_int(const I& a, const I& b) { return xsimd::select(b < a, b, a); }
-  // The largest / smallest lane: halving in registers where the ISA has signed
-  // 32-bit max/min (SSE4.1 on), else through memory.
+  // The largest / smallest lane: halving in registers on AVX2 and AVX-512, through
+  // memory on the 4-lane ISAs (SSE2 has no signed 32-bit max/min).
   static int32_t reduce_max(const I& v) {
 #if defined(__AVX512F__)
     if constexpr (width == 16) return _mm512_reduce_max_epi32(v);

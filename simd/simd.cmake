@@ -12,12 +12,15 @@ set_source_files_properties(${VELA_SIMD_DIR}/kernels_sse41.cpp PROPERTIES COMPIL
 set_source_files_properties(${VELA_SIMD_DIR}/kernels_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma")
 set_source_files_properties(${VELA_SIMD_DIR}/kernels_avx512.cpp PROPERTIES COMPILE_OPTIONS
                             "-mavx512f;-mavx512cd;-mavx512bw;-mavx512dq;-mavx512vl")
-# gcc 12 warns falsely (maybe-uninitialized, and uninitialized for the double
-# intrinsics _mm512_sqrt_pd and _mm512_cvtpd_ps) about _mm512_undefined_* inside its
-# own avx512fintrin.h, and about `fq` in xsimd's rem_pio2 under the sanitizers. clang
-# does not know the first option, hence the compiler test.
+# gcc 12 warns falsely (maybe-uninitialized) about _mm512_undefined_ps inside its own
+# avx512fintrin.h, and about `fq` in xsimd's rem_pio2 under the sanitizers; and
+# (uninitialized) about _mm512_undefined_pd / _ps under the double intrinsics
+# _mm512_sqrt_pd and _mm512_cvtpd_ps, in the AVX-512 file only. clang does not know
+# the first option, hence the compiler test.
 set_property(SOURCE ${VELA_ISA_SOURCES} APPEND PROPERTY COMPILE_OPTIONS
-             "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized;-Wno-uninitialized>")
+             "$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+set_property(SOURCE ${VELA_SIMD_DIR}/kernels_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS
+             "$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>")
 # Unoptimised, gcc emits xsimd's and the standard library's small non-arch templates
 # (xsimd::constants::pio2<float>, std::numeric_limits<float>::infinity, ...) out of line
 # in every ISA object under one name: the linker would keep one copy, maybe VEX-encoded,

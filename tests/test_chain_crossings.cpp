@@ -9,9 +9,13 @@
 #include <cstring>
 #include <memory>
 #include <random>
+#include <vector>
 
 #include "codec/chain_cursors.h"
 #include "codec/chain_math.h"
+#include "runtime/context_state.h"
+#include "runtime/segment_fetch.h"
+#include "runtime_test_clips.h"
 #include "simd/dispatch.h"
 #include "simd/kernels.h"
 #include "vela/math.h"
@@ -43,7 +47,7 @@ Expected scalar_crossing(const Crossing& x) {
   Vec3d axis;
   double angle = 0;
   codec::velocity_axis_angle(x.entered, axis, angle);
-  const double speed = angle / x.frames;
+  const double speed = angle / x.frames;  // x.frames as codec::segment_frames gives it
   const Quatd e = out.pose * Quatd(axis.x, axis.y, axis.z, 0.0);
   for (int c = 0; c < 4; ++c) {
     out.a[c] = float(out.pose[c]);
@@ -69,7 +73,7 @@ Crossing random_crossing(std::mt19937& rng, size_t i) {
   std::normal_distribution<double> g;
   Crossing x;
   x.pose = normalize(Quatd(g(rng), g(rng), g(rng), g(rng)));
-  x.left = random_vector(rng, kPi);
+  x.left = random_vector(rng, codec::kLargestAngle);
   x.entered = random_vector(rng, 3.15);
   x.frames = double(1 + rng() % 40);
   switch (i % 7) {
@@ -159,6 +163,46 @@ TEST(ChainCrossings, FrameWindowIsTheIntersectionOfEveryLane) {
       EXPECT_EQ(w.until, until) << isa_name(isa) << " " << padded;
     }
   }
+}
+
+// End to end: after every sample, each chained rotation lane of a Context holds
+// what the scalar codec path decodes for that frame (runtime::fetch_rotation:
+// codec::chained_rotation_segment from the anchor), rounded as the runtime's scalar
+// write rounds it: the batch's keys, frames and lane results, on every ISA.
+TEST(ChainCrossings, ContextStreamsHoldTheScalarDecodersSegments) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity_chained, 70);
+  const double d = clip.duration();
+  std::vector<double> times;
+  for (double t = 0; t < d; t += 0.4 / clip.sample_rate) times.push_back(t);  // one step a crossing
+  for (double t = 0; t < d; t += 2.3 / clip.sample_rate) times.push_back(t);  // several
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> any(0.0, d);
+  for (int i = 0; i < 40; ++i) times.push_back(any(rng));  // seeks
+  size_t lanes_checked = 0;
+  for (const Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    Context context(clip, Variant::slerp180_poly7, isa);
+    std::vector<Transformf> pose(clip.num_joints());
+    const runtime::RotationStore& r = context.state().rotation;
+    for (const double t : times) {
+      sample(context, t, pose);
+      const uint32_t frame = uint32_t(context.state().args.frame);
+      for (uint32_t j = 0; j < clip.num_joints(); ++j) {
+        if (clip.rotations[j].kind != TrackKind::animated) continue;
+        const RotationSegment seg = runtime::fetch_rotation(clip, j, frame);
+        if (seg.frame1 == runtime::kForever) continue;  // (written by the scalar path)
+        const Quatd e = seg.q * Quatd(seg.axis.x, seg.axis.y, seg.axis.z, 0.0);
+        bool same = r.frame0[j] == int32_t(seg.frame0) && r.frame1[j] == int32_t(seg.frame1) &&
+                    same_bits(r.rate[j], float(seg.speed * 0.5));
+        for (int c = 0; c < 4; ++c)
+          same = same && same_bits(r.a[c][j], float(seg.q[c])) && same_bits(r.b[c][j], float(e[c]));
+        for (int c = 0; c < 3; ++c) same = same && same_bits(r.c[c][j], float(seg.axis[c]));
+        ASSERT_TRUE(same) << isa_name(isa) << " t=" << t << " joint " << j << " key " << seg.key;
+        ++lanes_checked;
+      }
+    }
+  }
+  EXPECT_GT(lanes_checked, 1000u);
 }
 
 }  // namespace

@@ -84,13 +84,19 @@ TEST(RuntimeContext, EveryCodecVariantAndIsaMatchesTheReference) {
 // Forward, backward, looping and random playback with one context give exactly the
 // pose a fresh context gives at the same time (a fresh one refreshes every lane).
 TEST(RuntimeContext, CachedSegmentsNeverChangeTheResult) {
-  for (const Codec codec : kCodecs) {
-    const CompressedClip& clip = testing::compressed_synthetic(codec);
+  std::vector<const CompressedClip*> clips;
+  for (const Codec codec : kCodecs) clips.push_back(&testing::compressed_synthetic(codec));
+  // More chained tracks than one batch of lanes holds (16), so that queues compact.
+  clips.push_back(&testing::compressed_synthetic(Codec::velocity_chained, 70));
+  for (const CompressedClip* c : clips) {
+    const CompressedClip& clip = *c;
+    const Codec codec = clip.codec;
     const double d = clip.duration();
     std::vector<double> times;
-    for (int i = 0; i <= 90; ++i) times.push_back(d * i / 90.0);            // forward
-    for (int i = 90; i >= 0; --i) times.push_back(d * i / 90.0);            // backward
-    for (int i = 0; i < 120; ++i) times.push_back(std::fmod(i / 45.0, d));  // looping
+    for (int i = 0; i <= 90; ++i) times.push_back(d * i / 90.0);                // forward
+    for (double t = 0; t < d; t += 2.1 / clip.sample_rate) times.push_back(t);  // two keys a call
+    for (int i = 90; i >= 0; --i) times.push_back(d * i / 90.0);                // backward
+    for (int i = 0; i < 120; ++i) times.push_back(std::fmod(i / 45.0, d));      // looping
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> any(0.0, d);
     for (int i = 0; i < 60; ++i) times.push_back(any(rng));  // seeks
@@ -207,6 +213,12 @@ TEST(RuntimeContext, ACorruptChainedKeyFailsWhereItIsPlayedAndNowhereElse) {
       }
       if (failed == forward.size() || failed == 0) continue;
       ++failures_checked;
+      // The pose before: inside the fresh window of the refresh before the failure,
+      // which must not be trusted for the lanes the failed refresh had changed.
+      sample(playing, forward[failed - 1], a);
+      Context before(clip, default_variant(clip.codec), isa);
+      sample(before, forward[failed - 1], b);
+      ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " " << isa_name(isa) << " just before the failure";
       EXPECT_THROW(sample(playing, forward[failed], a), Error) << "bit " << bit << " " << isa_name(isa);
       for (size_t i = 0; i < failed; ++i) {
         sample(playing, forward[i], a);
@@ -215,6 +227,29 @@ TEST(RuntimeContext, ACorruptChainedKeyFailsWhereItIsPlayedAndNowhereElse) {
         ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " " << isa_name(isa) << " t=" << forward[i];
       }
       EXPECT_THROW(sample(playing, forward[failed], a), Error) << "bit " << bit << " " << isa_name(isa);
+      // Seeks anywhere, past the corrupt key's anchor span too: a time fails in the
+      // playing Context exactly when it fails in a fresh one, else gives its bits.
+      std::mt19937 rng{uint32_t(bit)};
+      std::uniform_real_distribution<double> any(0.0, clip.duration());
+      for (int i = 0; i < 40; ++i) {
+        const double t = any(rng);
+        Context fresh(clip, default_variant(clip.codec), isa);
+        bool fresh_fails = false, playing_fails = false;
+        try {
+          sample(fresh, t, b);
+        } catch (const Error&) {
+          fresh_fails = true;
+        }
+        try {
+          sample(playing, t, a);
+        } catch (const Error&) {
+          playing_fails = true;
+        }
+        ASSERT_EQ(playing_fails, fresh_fails) << "bit " << bit << " " << isa_name(isa) << " t=" << t;
+        if (!fresh_fails) {
+          ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " " << isa_name(isa) << " t=" << t;
+        }
+      }
     }
   }
   EXPECT_GT(failures_checked, 0) << "no bit flip made playback fail";

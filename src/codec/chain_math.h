@@ -1,10 +1,13 @@
-// Internal: the one place that computes velocity segments and chained poses.
+// Internal: the arithmetic of velocity segments and chained poses.
 //
 // The chained codec's key poses are not stored: each is the end pose of the
-// previous segment. Encoder and decoder both call these functions, which use only
-// IEEE-exact operations (+ − × ÷ √, no libm sin/cos whose last bit may depend on
-// the CPU's code path), and the library is built with -ffp-contract=off, so the
-// chain is bit-identical wherever it is computed.
+// previous segment. The encoder and the scalar decoder call these functions, and
+// the runtime's batched crossings (simd/chain_crossings_impl.h) repeat them lane by
+// lane, operation for operation; all use only IEEE-exact operations (+ − × ÷ √, no
+// libm sin/cos whose last bit may depend on the CPU's code path), and the library
+// is built with -ffp-contract=off, so the chain is bit-identical wherever it is
+// computed. A change here must be made there too (tests/test_chain_crossings.cpp
+// compares them bit for bit).
 #pragma once
 
 // Every translation unit that includes this header must be built with vela_flags
@@ -66,9 +69,14 @@ inline void chain_sincos(double x, double& s, double& c) {
   c = 1.0 + x2 * p.cos;
 }
 
+// The length in frames a segment's speed is measured over (1 if it is empty).
+inline double segment_frames(uint32_t frame0, uint32_t frame1) {
+  return frame1 > frame0 ? double(frame1 - frame0) : 1.0;
+}
+
 // Radians per frame of a segment turning by `angle` over [frame0, frame1).
 inline double segment_speed(double angle, uint32_t frame0, uint32_t frame1) {
-  return angle / (frame1 > frame0 ? double(frame1 - frame0) : 1.0);
+  return angle / segment_frames(frame0, frame1);
 }
 
 // The segment [frame0, frame1) starting at pose q and turning by `angle` (radians,
@@ -93,8 +101,9 @@ inline RotationSegment velocity_segment(uint32_t key, uint32_t frame0, uint32_t 
 Quatd chain_end(const RotationSegment& segment);
 
 // The chained codec's step from one key's pose to the next: normalize(q ⊗ exp(v))
-// for the rotation vector v of the segment (|v| <= π), by the same series. Encoder
-// and decoder both chain with this.
+// for the rotation vector v of the segment (|v| <= π), by the same series. The
+// encoder and the scalar decoder chain with this (the runtime's batched crossings
+// with its lane-by-lane copy).
 // (Inline, so that a chain of steps stays in registers: its result is the next
 // step's input.)
 inline Quatd chain_step(Quatd q, Vec3d v) {

@@ -4,6 +4,7 @@
 #include <exception>
 #include <string>
 
+#include "codec/chain_math.h"
 #include "codec/grid_blocks.h"
 #include "vela/error.h"
 
@@ -56,7 +57,7 @@ size_t ChainCrossingBatch::stage(simd::ChainCrossings& lanes, size_t begin, size
     }
     for (int i = 0; i < 3; ++i) lanes.entered[i][l] = c.vector[i];
     const uint32_t frame0 = p.view->frames[c.key], frame1 = p.view->frames[c.key + 1];
-    lanes.frames[l] = frame1 > frame0 ? double(frame1 - frame0) : 1.0;  // as codec::segment_speed
+    lanes.frames[l] = codec::segment_frames(frame0, frame1);
   }
   return n;
 }
@@ -84,7 +85,7 @@ void ChainCrossingBatch::flush(const simd::KernelTable& kernels, RotationStore& 
           pending_[kept++] = p;  // (kept <= begin + l: nothing unread is overwritten)
       }
       if (error) {
-        pending_.clear();
+        abandon();
         std::rethrow_exception(error);
       }
     }

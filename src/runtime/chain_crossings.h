@@ -11,6 +11,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <exception>
 #include <optional>
 #include <vector>
 
@@ -20,16 +21,16 @@
 
 namespace vela::runtime {
 
-// A Context's (kept: its list is sized once, for every joint).
+// A Context's (kept: its queue is sized once, for all its chained rotation tracks).
 class ChainCrossingBatch {
  public:
-  explicit ChainCrossingBatch(size_t joints) { pending_.reserve(joints); }
+  explicit ChainCrossingBatch(size_t chained_tracks) { pending_.reserve(chained_tracks); }
 
   // Sets out `joint`'s animated chained rotation track for `key`: its cursor (in
   // `slot`) stays if it can walk there, else it starts at the anchor before. If the
   // cursor is at `key` already, returns false: the caller writes the segment from it.
-  // Else queues the steps for flush() and returns true. Throws vela::Error on a
-  // corrupt track (the cursor is dropped).
+  // Else queues the steps for flush() and returns true. Throws vela::Error if `key`
+  // starts no segment (the cursor stays) or the anchor is corrupt (it is dropped).
   bool add(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& slot, uint32_t key,
            size_t joint);
   // Takes every queued step, all tracks in lanes together, and writes each track's

@@ -48,6 +48,7 @@ bool animated_channel(const std::vector<TrackHeader>& tracks) {
 }
 
 // Velocity codecs: e = q ⊗ (axis, 0), 90° from q in 4D, in double before rounding.
+// (Chained crossings compute the same in lanes: simd/chain_crossings_impl.h.)
 void write_velocity(RotationStore& r, size_t j, const Quatd& q, const Vec3d& axis, double speed) {
   const Quatd e = q * Quatd(axis.x, axis.y, axis.z, 0.0);
   for (int c = 0; c < 4; ++c) {

@@ -30,7 +30,8 @@ TrackViews validated_track_views(const CompressedClip& clip);
 // for an animated velocity_chained track, the slot of the cursor its decoder
 // continues from (the Context owns the slots, one per such track: most tracks are
 // constant and need none). When the next frame lies in the very next segment its key
-// is the next one (no search), and a chained track takes one step from its cursor
+// is the next one (no search); a chained track's cursor then steps on from there
+// (runtime/chain_crossings.h, with the other tracks crossing in the same refresh)
 // instead of starting at an anchor. Without a slot a chained track is decoded from
 // its anchor every time.
 struct RotationCache {
