@@ -243,7 +243,7 @@ FrameWindow Kernels<Tag>::frame_window(const int32_t* frame0, const int32_t* fra
     from = O::max_int(from, O::load_int(frame0 + i));
     until = O::min_int(until, O::load_int(frame1 + i));
   }
-  return {O::reduce_max(from), O::reduce_min(until)};
+  return {O::template reduce<true>(from), O::template reduce<false>(until)};
 }
 
 template <class Tag>

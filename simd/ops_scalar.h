@@ -21,8 +21,10 @@ struct ScalarOps {
   static I load_int(const int32_t* p) { return *p; }
   static I max_int(I a, I b) { return a < b ? b : a; }
   static I min_int(I a, I b) { return b < a ? b : a; }
-  static int32_t reduce_max(I v) { return v; }
-  static int32_t reduce_min(I v) { return v; }
+  template <bool kLargest>
+  static int32_t reduce(I v) {
+    return v;
+  }
   static void store(float* p, F v) { *p = v; }
   static void store_aligned(float* p, F v) { *p = v; }
   static F splat(float v) { return v; }

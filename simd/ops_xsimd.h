@@ -26,40 +26,27 @@ struct XsimdOps {
   static I load_int(const int32_t* p) { return I::load_aligned(p); }
   static I max_int(const I& a, const I& b) { return xsimd::select(a < b, b, a); }
   static I min_int(const I& a, const I& b) { return xsimd::select(b < a, b, a); }
-  // The largest / smallest lane: halving in registers on AVX2 and AVX-512, through
-  // memory on the 4-lane ISAs (SSE2 has no signed 32-bit max/min).
-  static int32_t reduce_max(const I& v) {
+  // The largest lane (kLargest) or the smallest: halving in registers on AVX2 and
+  // AVX-512, through memory on the 4-lane ISAs (SSE2 has no signed 32-bit max/min).
+  template <bool kLargest>
+  static int32_t reduce(const I& v) {
 #if defined(__AVX512F__)
-    if constexpr (width == 16) return _mm512_reduce_max_epi32(v);
+    if constexpr (width == 16) return kLargest ? _mm512_reduce_max_epi32(v) : _mm512_reduce_min_epi32(v);
 #endif
 #if defined(__AVX2__)
     if constexpr (width == 8) {
-      __m128i m = _mm_max_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
-      m = _mm_max_epi32(m, _mm_shuffle_epi32(m, 0x4E));
-      return _mm_cvtsi128_si32(_mm_max_epi32(m, _mm_shuffle_epi32(m, 0xB1)));
+      const auto pick = [](__m128i a, __m128i b) {
+        return kLargest ? _mm_max_epi32(a, b) : _mm_min_epi32(a, b);
+      };
+      const __m128i m = pick(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
+      const __m128i m2 = pick(m, _mm_shuffle_epi32(m, 0x4E));
+      return _mm_cvtsi128_si32(pick(m2, _mm_shuffle_epi32(m2, 0xB1)));
     }
 #endif
     alignas(64) int32_t lanes[width];
     v.store_aligned(lanes);
     int32_t r = lanes[0];
-    for (size_t l = 1; l < width; ++l) r = lanes[l] > r ? lanes[l] : r;
-    return r;
-  }
-  static int32_t reduce_min(const I& v) {
-#if defined(__AVX512F__)
-    if constexpr (width == 16) return _mm512_reduce_min_epi32(v);
-#endif
-#if defined(__AVX2__)
-    if constexpr (width == 8) {
-      __m128i m = _mm_min_epi32(_mm256_castsi256_si128(v), _mm256_extracti128_si256(v, 1));
-      m = _mm_min_epi32(m, _mm_shuffle_epi32(m, 0x4E));
-      return _mm_cvtsi128_si32(_mm_min_epi32(m, _mm_shuffle_epi32(m, 0xB1)));
-    }
-#endif
-    alignas(64) int32_t lanes[width];
-    v.store_aligned(lanes);
-    int32_t r = lanes[0];
-    for (size_t l = 1; l < width; ++l) r = lanes[l] < r ? lanes[l] : r;
+    for (size_t l = 1; l < width; ++l) r = (kLargest ? lanes[l] > r : lanes[l] < r) ? lanes[l] : r;
     return r;
   }
   static void store(float* p, const F& v) { v.store_unaligned(p); }

@@ -11,10 +11,8 @@
 #include <cstdint>
 #include <optional>
 #include <span>
-#include <string>
 
 #include "codec/grid_blocks.h"
-#include "vela/error.h"
 #include "vela/math.h"
 #include "vela/segment.h"
 
@@ -58,12 +56,6 @@ inline Vec3d checked_velocity(const grid::Vector& g, double step, uint32_t key) 
   return v;
 }
 
-// Whether one plain step takes `c` to `key`: it is the next key and no anchor
-// restarts the chain there.
-inline bool steps_to(const TrackView& view, const RotationChainCursor& c, uint32_t key) {
-  return c.key + 1 == key && !(c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == key);
-}
-
 // One step's reading half: moves `c` to its next key and reads that key's velocity,
 // leaving `pose` at the key before. The caller must then set pose = chain_step(old
 // pose, old vector) (the step in velocity_chained_codec.cpp does; the runtime batches
@@ -92,6 +84,12 @@ inline bool can_walk(std::span<const uint32_t> anchors, uint32_t at, size_t next
   return at <= key && (next_anchor >= anchors.size() || anchors[next_anchor] > key);
 }
 
+// Throws vela::Error if `key` starts no segment (the track's last key starts none).
+[[noreturn]] void throw_no_segment_at(uint32_t key);
+inline void check_segment_key(const TrackView& view, uint32_t key) {
+  if (size_t(key) + 1 >= view.frames.size()) throw_no_segment_at(key);
+}
+
 // The walk both chained codecs share. `start(anchor_index)` puts the cursor at an
 // anchor (its stored value, its block); `step(cursor)` moves it one key on inside an
 // anchor's span. The cursor goes forward from where it is if no anchor lies between,
@@ -100,8 +98,7 @@ inline bool can_walk(std::span<const uint32_t> anchors, uint32_t at, size_t next
 // dropped: a half-moved one would claim a key whose values it does not hold.
 template <class Cursor, class Start, class Step>
 void walk_to(const TrackView& view, uint32_t key, std::optional<Cursor>& cursor, Start start, Step step) {
-  if (size_t(key) + 1 >= view.frames.size())
-    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
+  check_segment_key(view, key);
   try {
     const bool next = cursor && cursor->key + 1 == key;  // sequential playback
     if (!next && !(cursor && can_walk(view.anchors, cursor->key, cursor->next_anchor, key)))

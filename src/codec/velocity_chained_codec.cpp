@@ -154,6 +154,10 @@ void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<R
   c.vector = checked_velocity(g, c.reader.step(), c.key);
 }
 
+void throw_no_segment_at(uint32_t key) {
+  throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
+}
+
 void throw_velocity_beyond_half_turn(uint32_t key, double angle) {
   throw Error("decode: velocity-chained track: key " + std::to_string(key) + " turns by " +
               std::to_string(angle) + " rad, more than half a turn");

@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <exception>
-#include <string>
 
 #include "codec/chain_math.h"
 #include "codec/grid_blocks.h"
-#include "vela/error.h"
 
 namespace vela::runtime {
 
@@ -31,8 +29,7 @@ void write_segment(const simd::ChainCrossings& lanes, size_t l, const codec::Tra
 
 void ChainCrossingBatch::restart(const codec::TrackView& view,
                                  std::optional<codec::RotationChainCursor>& slot, uint32_t key) {
-  if (size_t(key) + 1 >= view.frames.size())
-    throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
+  codec::check_segment_key(view, key);
   try {
     codec::start_at_anchor(view, codec::grid::anchor_before(view, key), slot);
   } catch (...) {
