@@ -1,14 +1,19 @@
 // Playback of one instance: sequential (60 Hz, looping), no_crossing (the kernels
-// alone), random access and cold, for every clip × codec × variant × ISA. One iteration is one whole local
-// pose (rotation, translation and scale of every joint) written.
+// alone), random access and cold, for every clip × codec × variant × ISA; random and
+// cold again with a SeekIndex (random_indexed, cold_indexed) for velocity_chained's
+// default decoder. One iteration is one whole local pose (rotation, translation and
+// scale of every joint) written.
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <memory>
 #include <random>
 #include <span>
 #include <vector>
 
 #include "bench/bench_common.h"
 #include "vela/error.h"
+#include "vela/seek_index.h"
 
 namespace vela::bench {
 namespace {
@@ -75,8 +80,17 @@ void run_no_crossing(benchmark::State& state, const CompressedClip& clip, Varian
   }
 }
 
-void run_random(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa) {
-  Context context(clip, variant, isa);
+// The clip's SeekIndex (the default spacing), built once.
+const SeekIndex& seek_index_of(const CompressedClip& clip) {
+  static std::map<const CompressedClip*, std::unique_ptr<SeekIndex>> indexes;
+  std::unique_ptr<SeekIndex>& index = indexes[&clip];
+  if (!index) index = std::make_unique<SeekIndex>(clip);
+  return *index;
+}
+
+void run_random(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa,
+                const SeekIndex* index) {
+  Context context(clip, variant, isa, index);
   std::vector<Transformf> out(clip.num_joints());
   const std::vector<double> times = random_times(clip.duration(), 7);
   size_t next = 0;
@@ -89,7 +103,8 @@ void run_random(benchmark::State& state, const CompressedClip& clip, Variant var
 // A fresh context every iteration. Contexts are built in pools with the timer
 // paused (pausing costs a few hundred ns, amortized over the pool), so the time
 // is the first sample of a new context: every joint's segment searched and refreshed.
-void run_cold(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa) {
+void run_cold(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa,
+              const SeekIndex* index) {
   const size_t pool_size = std::clamp<size_t>(16384 / clip.num_joints(), 8, 128);
   std::vector<Context> pool;
   pool.reserve(pool_size);
@@ -100,7 +115,7 @@ void run_cold(benchmark::State& state, const CompressedClip& clip, Variant varia
     if (used == pool_size) {
       state.PauseTiming();
       pool.clear();
-      for (size_t i = 0; i < pool_size; ++i) pool.emplace_back(clip, variant, isa);
+      for (size_t i = 0; i < pool_size; ++i) pool.emplace_back(clip, variant, isa, index);
       used = 0;
       state.ResumeTiming();
     }
@@ -122,8 +137,10 @@ void run_playback(benchmark::State& state, const BenchInfo& info) {
   if (info.mode == "sequential") run_sequential(state, *clip, info.variant, info.isa, false);
   if (info.mode == "sequential_soa") run_sequential(state, *clip, info.variant, info.isa, true);
   if (info.mode == "no_crossing") run_no_crossing(state, *clip, info.variant, info.isa);
-  if (info.mode == "random") run_random(state, *clip, info.variant, info.isa);
-  if (info.mode == "cold") run_cold(state, *clip, info.variant, info.isa);
+  if (info.mode == "random") run_random(state, *clip, info.variant, info.isa, nullptr);
+  if (info.mode == "cold") run_cold(state, *clip, info.variant, info.isa, nullptr);
+  if (info.mode == "random_indexed") run_random(state, *clip, info.variant, info.isa, &seek_index_of(*clip));
+  if (info.mode == "cold_indexed") run_cold(state, *clip, info.variant, info.isa, &seek_index_of(*clip));
   set_pose_counters(state, 1.0, clip->num_joints());
 }
 
@@ -152,6 +169,11 @@ void register_playback_benchmarks() {
             info.mode = "sequential_soa";
             register_one(info);
           }
+          if (variant == default_variant(codec) && codec == Codec::velocity_chained)
+            for (const char* mode : {"random_indexed", "cold_indexed"}) {
+              info.mode = mode;
+              register_one(info);
+            }
         }
 }
 

@@ -96,7 +96,8 @@ class Summary {
                  "codec has no straightforward decoder), `×b` = speed-up of this ISA against scalar for the "
                  "same decoder.\n");
     for (size_t clip = 0; clip < clips().size(); ++clip)
-      for (const char* mode : {"sequential", "sequential_soa", "no_crossing", "random", "cold"})
+      for (const char* mode : {"sequential", "sequential_soa", "no_crossing", "random", "random_indexed",
+                               "cold", "cold_indexed"})
         print_playback(clip, mode);
     print_goals();
     print_others("crowd", "Crowd (1000 instances, 60 Hz each)");
@@ -191,6 +192,9 @@ class Summary {
         print_goal(seq2.c_str(), m, m->ns_per_joint, "ns/joint", 1.5);
       if (const Measured* m = best(clip, "random", supported_isas().back()))
         print_goal(rnd.c_str(), m, m->ns_per_pose, "ns/pose", 300.0);
+      const std::string rnd_i = name + ": random access, velocity_chained with a SeekIndex";
+      if (const Measured* m = best(clip, "random_indexed", supported_isas().back()))
+        print_goal(rnd_i.c_str(), m, m->ns_per_pose, "ns/pose", 300.0);
       print_slowest_simd_ratio(clip);
     }
   }

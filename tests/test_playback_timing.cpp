@@ -187,6 +187,22 @@ TEST_F(BenchCommand, AllIsasAndVariantsGiveOneRowEach) {
   EXPECT_EQ(rows, isas * variants) << out;
 }
 
+TEST_F(BenchCommand, ASeekIndexIsReportedWithItsSpacingAndSize) {
+  int status = -1;
+  const std::string out =
+      run_tool("bench " + path_ + " --mode random --poses 8 --seek-index 4 --json", status);
+  ASSERT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("\"seek_index_keys\": 4,"), std::string::npos) << out;  // top level
+  EXPECT_NE(out.find("\"seek_index_keys\": 4}"), std::string::npos) << out;  // the result's
+  EXPECT_EQ(out.find("\"seek_index_bytes\": 0,"), std::string::npos) << out;
+  const std::string plain = run_tool("bench " + path_ + " --mode random --poses 8 --json", status);
+  ASSERT_EQ(status, 0) << plain;
+  EXPECT_NE(plain.find("\"seek_index_keys\": 0}"), std::string::npos) << plain;
+  const std::string zero = run_tool("bench " + path_ + " --seek-index 0", status);
+  EXPECT_NE(status, 0);
+  EXPECT_NE(zero.find("--seek-index"), std::string::npos) << zero;
+}
+
 TEST_F(BenchCommand, RejectsBadArgumentsWithAMessage) {
   int status = -1;
   std::string out = run_tool("bench " + path_ + " --variant nlerp", status);

@@ -8,6 +8,7 @@
 
 #include "vela/compressed_clip.h"
 #include "vela/runtime.h"
+#include "vela/seek_index.h"
 
 namespace vela {
 
@@ -44,6 +45,7 @@ struct PlaybackTimingSettings {
   double warmup_seconds = 0.01;  // untimed sampling first: caches, branch predictors, clocks
   uint32_t seed = 1;             // random mode: times are reproducible
   TimingClock clock = TimingClock::thread_cpu;
+  const SeekIndex* seek_index = nullptr;  // of this clip, given to every context (null: none)
 };
 
 struct PlaybackTiming {
@@ -63,6 +65,7 @@ struct PlaybackTiming {
   // of the batches agree within 5% (min and max above show the outliers).
   double spread = 0;
   TimingClock clock = TimingClock::thread_cpu;
+  uint32_t seek_index_keys = 0;  // the contexts' SeekIndex spacing (0: none)
   // What a timed call includes beyond sampling (cold mode: the contexts are built
   // outside the timed region, in pools, so only the first-sample refresh is timed).
   std::string note;

@@ -9,6 +9,7 @@
 
 #include "vela/compressed_clip.h"
 #include "vela/math.h"
+#include "vela/seek_index.h"
 
 namespace vela {
 
@@ -43,8 +44,11 @@ class Context {
   // bound), decodes with `variant` (default: the one the clip was compressed for) on
   // `isa` (default: default_isa()). Checks every track header here, once: throws
   // vela::Error if one points outside the clip's arrays.
+  // With a seek_index of this very clip (vela/seek_index.h; it must outlive the
+  // context), jumps in a velocity_chained clip replay fewer keys; null: none.
+  // Throws vela::Error if the index was built for another clip object.
   explicit Context(const CompressedClip& clip);
-  Context(const CompressedClip& clip, Variant variant, Isa isa);
+  Context(const CompressedClip& clip, Variant variant, Isa isa, const SeekIndex* seek_index = nullptr);
   ~Context();
   Context(Context&&) noexcept;
   Context& operator=(Context&&) noexcept;

@@ -31,6 +31,9 @@ struct RotationChainCursor {
   // With its reader at an anchor's block (built in place).
   RotationChainCursor(const TrackView& view, const grid::Layout& l, size_t anchor_index)
       : reader(view, l, anchor_index) {}
+  // With its reader at the start of `block`, at payload bit `block_at`.
+  RotationChainCursor(const TrackView& view, const grid::Layout& l, uint32_t block, uint64_t block_at)
+      : reader(view, l, block, block_at) {}
   grid::Reader reader;
   uint32_t key = 0;
   size_t next_anchor = 0;  // index in view.anchors of the first anchor after `key`
@@ -40,6 +43,21 @@ struct RotationChainCursor {
   // The velocity as a unit axis (x if it is zero) and an angle in [0, π].
   void axis_angle(Vec3d& axis, double& angle) const { velocity_axis_angle(vector, axis, angle); }
 };
+
+// What a cursor needs to be rebuilt at its key without replaying the chain there
+// (runtime::SeekIndex keeps one every few keys): the key's pose and velocity, the
+// bit offset of the key's block, and the first anchor after it. A cursor restored
+// from it (restore_cursor) steps on exactly as the one it was taken from.
+struct RotationChainSnapshot {
+  Quatd pose;
+  Vec3d vector;
+  uint64_t block_at = 0;
+  uint32_t key = 0;
+  uint32_t next_anchor = 0;
+};
+inline RotationChainSnapshot snapshot_of(const RotationChainCursor& c) {
+  return {c.pose, c.vector, c.reader.block_at(), c.key, uint32_t(c.next_anchor)};
+}
 
 // A velocity's angle never exceeds π (shortest path); grid rounding can add a
 // little, anything beyond this is a corrupt track.
@@ -133,6 +151,11 @@ std::optional<size_t> resumable(const TrackView& view, const Segment* previous, 
 // rotation track (its stored pose, its first velocity), built in place. Throws
 // vela::Error if the anchor or its block is corrupt.
 void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<RotationChainCursor>& cursor);
+
+// Puts `cursor` where `snapshot` (taken on this track) was taken, built in place.
+// Throws vela::Error if the snapshot's block is corrupt.
+void restore_cursor(const TrackView& view, const RotationChainSnapshot& snapshot,
+                    std::optional<RotationChainCursor>& cursor);
 
 // Moves `cursor` to `key` of an animated velocity_chained track: forward from where it
 // is if no anchor lies between (the cursor must belong to this track), else from the

@@ -115,18 +115,17 @@ void step(RotationChainCursor& c) {
   read_next_velocity(c);
 }
 
-// A cursor at the key of `s`, a decoded segment of this track (its block known):
-// the segment's pose is the key's, and its grid velocity what the next change is
-// counted from.
-RotationChainCursor cursor_at_segment(const TrackView& view, const RotationSegment& s, size_t next_anchor) {
-  RotationChainCursor c{
-      grid::Reader(view, layout_of(view.header), s.key / kChainedBlockKeys, s.block_bit - 1)};
-  c.reader.seek(s.key + 1, {s.v0.x, s.v0.y, s.v0.z});
-  c.key = s.key;
-  c.next_anchor = next_anchor;
-  c.pose = s.q;
-  c.vector = s.v0;
-  return c;
+// A cursor at `at.key`, whose block starts at payload bit `at.block_at`, with the
+// key's pose and grid velocity (what the next change is counted from).
+void emplace_cursor(const TrackView& view, const RotationChainSnapshot& at,
+                    std::optional<RotationChainCursor>& cursor) {
+  RotationChainCursor& c =
+      cursor.emplace(view, layout_of(view.header), at.key / kChainedBlockKeys, at.block_at);
+  c.reader.seek(at.key + 1, {at.vector.x, at.vector.y, at.vector.z});
+  c.key = at.key;
+  c.next_anchor = at.next_anchor;
+  c.pose = at.pose;
+  c.vector = at.vector;
 }
 
 RotationSegment segment_at(const TrackView& view, const RotationChainCursor& c) {
@@ -154,6 +153,16 @@ void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<R
   c.vector = checked_velocity(g, c.reader.step(), c.key);
 }
 
+void restore_cursor(const TrackView& view, const RotationChainSnapshot& snapshot,
+                    std::optional<RotationChainCursor>& cursor) {
+  try {
+    emplace_cursor(view, snapshot, cursor);
+  } catch (...) {
+    cursor.reset();
+    throw;
+  }
+}
+
 void throw_no_segment_at(uint32_t key) {
   throw Error("decode: velocity-chained track: no segment at key " + std::to_string(key));
 }
@@ -179,7 +188,9 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
   if (previous && grid::is_track_segment(view, *previous) && previous->key == key) return *previous;
   std::optional<RotationChainCursor> cursor;
   if (const std::optional<size_t> next_anchor = resumable(view, previous, key))
-    cursor = cursor_at_segment(view, *previous, *next_anchor);
+    emplace_cursor(
+        view, {previous->q, previous->v0, previous->block_bit - 1, previous->key, uint32_t(*next_anchor)},
+        cursor);
   return chained_rotation_segment(view, key, cursor);
 }
 

@@ -28,10 +28,18 @@ void write_segment(const simd::ChainCrossings& lanes, size_t l, const codec::Tra
 }  // namespace
 
 void ChainCrossingBatch::restart(const codec::TrackView& view,
-                                 std::optional<codec::RotationChainCursor>& slot, uint32_t key) {
+                                 std::optional<codec::RotationChainCursor>& slot, uint32_t key,
+                                 const TrackSnapshots& seeks) {
   codec::check_segment_key(view, key);
   try {
-    codec::start_at_anchor(view, codec::grid::anchor_before(view, key), slot);
+    const size_t anchor = codec::grid::anchor_before(view, key);
+    // (No anchor lies after the snapshot up to `key`; at the anchor itself the
+    // snapshot holds its state, without the pose to decode.)
+    if (!seeks.at.empty()) {
+      const codec::RotationChainSnapshot& s = seeks.at[key / seeks.every_keys];
+      if (s.key >= view.anchors[anchor]) return codec::restore_cursor(view, s, slot);
+    }
+    codec::start_at_anchor(view, anchor, slot);
   } catch (...) {
     slot.reset();
     throw;

@@ -17,6 +17,7 @@
 
 #include "codec/chain_cursors.h"
 #include "runtime/context_state.h"
+#include "runtime/seek_index_tracks.h"
 #include "simd/kernels.h"
 
 namespace vela::runtime {
@@ -27,12 +28,13 @@ class ChainCrossingBatch {
   explicit ChainCrossingBatch(size_t chained_tracks) { pending_.reserve(chained_tracks); }
 
   // Sets out `joint`'s animated chained rotation track for `key`: its cursor (in
-  // `slot`) stays if it can walk there, else it starts at the anchor before. If the
-  // cursor is at `key` already, returns false: the caller writes the segment from it.
-  // Else queues the steps for flush() and returns true. Throws vela::Error if `key`
-  // starts no segment (the cursor stays) or the anchor is corrupt (it is dropped).
+  // `slot`) stays if it can walk there in fewer steps than `seeks` are apart, else it
+  // starts at the nearer of the anchor and the snapshot before `key`. If the cursor
+  // is at `key` already, returns false: the caller writes the segment from it. Else
+  // queues the steps for flush() and returns true. Throws vela::Error if `key` starts
+  // no segment (the cursor stays) or the anchor is corrupt (it is dropped).
   bool add(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& slot, uint32_t key,
-           size_t joint);
+           size_t joint, const TrackSnapshots& seeks);
   // Takes every queued step, all tracks in lanes together, and writes each track's
   // segment (constants and frames) into `out`. If a track turns out corrupt, the
   // steps begun are finished, its cursor dropped, the rest abandoned (their cursors
@@ -40,11 +42,17 @@ class ChainCrossingBatch {
   void flush(const simd::KernelTable& kernels, RotationStore& out);
   // Forgets what is queued (after an error elsewhere: every cursor holds its key).
   void abandon() { pending_.clear(); }
+  // The most steps a queued track has still to take (0 if none is queued; for tests).
+  uint32_t most_steps_queued() const {
+    uint32_t most = 0;
+    for (const Pending& p : pending_) most = p.steps > most ? p.steps : most;
+    return most;
+  }
 
  private:
-  // Starts `slot` at the anchor at or before `key` (none lies after it, up to key).
+  // Starts `slot` at the later of the anchor and the snapshot at or before `key`.
   static void restart(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& slot,
-                      uint32_t key);
+                      uint32_t key, const TrackSnapshots& seeks);
   struct Pending {
     std::optional<codec::RotationChainCursor>* slot;
     const codec::TrackView* view;
@@ -61,13 +69,14 @@ class ChainCrossingBatch {
 // (Inline: sequential playback adds every crossing.)
 inline bool ChainCrossingBatch::add(const codec::TrackView& view,
                                     std::optional<codec::RotationChainCursor>& slot, uint32_t key,
-                                    size_t joint) {
+                                    size_t joint, const TrackSnapshots& seeks) {
   // As codec::walk_to: forward from the cursor if no anchor lies between (and `key`
-  // starts a segment: the next key does if it is not the track's last), else from
-  // the anchor at or before `key`.
+  // starts a segment: the next key does if it is not the track's last) nor a
+  // snapshot (a whole every_keys steps away), else from the anchor or the snapshot
+  // at or before `key`.
   const bool walks = slot && codec::can_walk(view.anchors, slot->key, slot->next_anchor, key) &&
-                     size_t(key) + 1 < view.frames.size();
-  if (!walks) restart(view, slot, key);
+                     size_t(key) + 1 < view.frames.size() && key - slot->key < seeks.every_keys;
+  if (!walks) restart(view, slot, key, seeks);
   if (slot->key == key) return false;
   pending_.push_back({&slot, &view, joint, key - slot->key});
   return true;

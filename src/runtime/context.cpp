@@ -181,7 +181,8 @@ void Context::State::prepare(double time) {
       std::optional<codec::RotationChainCursor>& slot = *cache.chain;
       const uint32_t key =
           key_holding(view, pos.frame, slot ? std::optional<uint32_t>(slot->key) : std::nullopt);
-      if (!crossings->add(view, slot, key, j)) write_chained_rotation(rotation, j, view, *slot);
+      if (!crossings->add(view, slot, key, j, *cache.snapshots))
+        write_chained_rotation(rotation, j, view, *slot);
       return;
     }
     fetch_rotation(view, bind[j].rotation, pos.frame, cache);
@@ -212,7 +213,11 @@ void Context::State::prepare(double time) {
 
 Context::Context(const CompressedClip& clip) : Context(clip, clip.variant, default_isa()) {}
 
-Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(std::make_unique<State>()) {
+Context::Context(const CompressedClip& clip, Variant variant, Isa isa, const SeekIndex* seek_index)
+    : state_(std::make_unique<State>()) {
+  if (seek_index && &seek_index->clip() != &clip)
+    throw Error("seek index was built for clip '" + seek_index->clip().name +
+                "' at another address, not for clip '" + clip.name + "'");
   TrackViews views = validated_track_views(clip);  // throws on a malformed clip
   if (!variant_supports(clip.codec, variant))
     throw Error(std::string("decoder variant '") + variant_name(variant) + "' cannot play the " +
@@ -287,6 +292,8 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa) : state_(
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.stale_lanes.resize(s.padded);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
+  if (seek_index)
+    for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
   s.invalidate();
 }
 

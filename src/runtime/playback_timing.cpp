@@ -99,7 +99,8 @@ class PlaybackRunner {
     std::uniform_real_distribution<double> uniform(0.0, duration_);
     random_times_.resize(kRandomTimes);
     for (double& t : random_times_) t = uniform(rng);
-    if (settings.mode != PlaybackMode::cold) persistent_.emplace_back(clip, settings.variant, settings.isa);
+    if (settings.mode != PlaybackMode::cold)
+      persistent_.emplace_back(clip, settings.variant, settings.isa, settings.seek_index);
   }
 
   // Cold mode builds this many contexts between timed stretches.
@@ -149,7 +150,8 @@ class PlaybackRunner {
     while (poses > 0) {
       const size_t n = size_t(std::min<uint64_t>(poses, cold_pool_size()));
       pool.clear();
-      for (size_t i = 0; i < n; ++i) pool.emplace_back(clip_, settings_.variant, settings_.isa);
+      for (size_t i = 0; i < n; ++i)
+        pool.emplace_back(clip_, settings_.variant, settings_.isa, settings_.seek_index);
       const double start = watch_.now();
       for (Context& context : pool) buffer_.sample_into(context, next_random_time());
       seconds += watch_.now() - start;
@@ -185,6 +187,8 @@ void check_settings(const CompressedClip& clip, const PlaybackTimingSettings& s)
   if (!(s.min_batch_seconds >= 0 && s.min_batch_seconds <= 60) ||
       !(s.warmup_seconds >= 0 && s.warmup_seconds <= 60))
     throw Error(where + "min_batch_seconds and warmup_seconds must be in [0, 60]");
+  if (s.seek_index && &s.seek_index->clip() != &clip)
+    throw Error(where + "the seek index is of another clip");
 }
 
 // Poses per timed batch: enough for min_batch_seconds at the warm-up's speed,
@@ -241,6 +245,7 @@ PlaybackTiming time_playback(const CompressedClip& clip, const PlaybackTimingSet
   const double iqr = quantile_of_sorted(ns_per_pose, 0.75) - quantile_of_sorted(ns_per_pose, 0.25);
   result.spread = result.ns_per_pose > 0 ? iqr / result.ns_per_pose : 0;
   result.clock = settings.clock;
+  result.seek_index_keys = settings.seek_index ? settings.seek_index->every_keys() : 0;
   if (settings.mode == PlaybackMode::cold)
     result.note = "fresh contexts built in pools outside the timed region; clip data warm in cache";
   return result;

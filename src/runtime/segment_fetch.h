@@ -10,6 +10,7 @@
 
 #include "codec/chain_cursors.h"
 #include "codec/track_view.h"
+#include "runtime/seek_index_tracks.h"
 #include "vela/compressed_clip.h"
 #include "vela/segment.h"
 
@@ -37,6 +38,7 @@ TrackViews validated_track_views(const CompressedClip& clip);
 struct RotationCache {
   RotationSegment segment;
   std::optional<codec::RotationChainCursor>* chain = nullptr;
+  const TrackSnapshots* snapshots = &kNoSnapshots;  // the track's in a SeekIndex
 };
 struct VectorCache {
   VectorSegment segment;

@@ -1,0 +1,235 @@
+// SeekIndex: contexts given one play exactly the bits of contexts without (every ISA,
+// every access pattern, synthetic and real clips), a jump replays fewer steps than
+// the index's spacing (and more without it), and the errors a caller can provoke.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "data_dir.h"
+#include "runtime/chain_crossings.h"
+#include "runtime/context_state.h"
+#include "runtime/seek_index_tracks.h"
+#include "runtime/segment_fetch.h"
+#include "runtime_test_clips.h"
+#include "vela/compress.h"
+#include "vela/error.h"
+#include "vela/readers.h"
+#include "vela/runtime.h"
+#include "vela/seek_index.h"
+
+namespace vela {
+namespace {
+
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
+
+bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
+}
+
+// Forward at 60 Hz over the loop's end, backward, and random jumps.
+std::vector<double> access_pattern(const CompressedClip& clip, uint32_t seed) {
+  std::vector<double> times;
+  const double d = clip.duration();
+  for (double t = 0.8 * d; t < 1.2 * d; t += 1.0 / 60) times.push_back(t < d ? t : t - d);
+  for (double t = d; t > 0; t -= 2.7 / clip.sample_rate) times.push_back(t);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> any(0.0, d);
+  for (int i = 0; i < 150; ++i) times.push_back(any(rng));
+  return times;
+}
+
+// Every supported ISA: a context with an index of `every` keys and one without
+// sample every time of the pattern to the same bits.
+void expect_same_bits_with_index(const CompressedClip& clip, uint32_t every, const std::string& what) {
+  const SeekIndex index(clip, every);
+  const std::vector<double> times = access_pattern(clip, every);
+  std::vector<Transformf> with(clip.num_joints()), without(clip.num_joints());
+  for (const Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    Context indexed(clip, default_variant(clip.codec), isa, &index);
+    Context plain(clip, default_variant(clip.codec), isa);
+    for (size_t j = 0; j < clip.num_joints(); ++j)  // (the index in use, not ignored)
+      ASSERT_EQ(indexed.state().rotation_caches[j].snapshots, &index.tracks().joints[j]) << j;
+    for (const double t : times) {
+      sample(indexed, t, with);
+      sample(plain, t, without);
+      ASSERT_TRUE(same_bits(with, without))
+          << what << " every " << every << " " << isa_name(isa) << " t=" << t;
+    }
+    // A fresh context (a cold start) with the index too.
+    for (size_t i = 0; i < times.size(); i += 10) {
+      Context cold(clip, default_variant(clip.codec), isa, &index);
+      sample(cold, times[i], with);
+      sample(plain, times[i], without);
+      ASSERT_TRUE(same_bits(with, without)) << what << " cold, every " << every << " " << isa_name(isa);
+    }
+  }
+}
+
+// 16 s at 30 Hz: anchors every 64 keys or 4 s, so jumps replay long chains.
+const CompressedClip& long_chained_clip() {
+  return testing::compressed_synthetic(Codec::velocity_chained, 23, 480);
+}
+
+TEST(SeekIndex, ContextsPlayTheSameBitsWithAndWithoutIt) {
+  for (const uint32_t every : {1u, 3u, 8u, 16u, 100u})
+    expect_same_bits_with_index(long_chained_clip(), every, "synthetic, 23 joints");
+  // More tracks than one batch of lanes.
+  expect_same_bits_with_index(testing::compressed_synthetic(Codec::velocity_chained, 70), 5,
+                              "synthetic, 70 joints");
+}
+
+TEST(SeekIndex, ContextsPlayTheSameBitsOnARealClip) {
+  VELA_REQUIRE_DATA();
+  const std::string path = testing::data_dir() + "/acl/13_07.acl.sjson";
+  const CompressedClip clip = compress(read_clip(path), CompressSettings{}).clip;
+  ASSERT_EQ(clip.codec, Codec::velocity_chained);
+  expect_same_bits_with_index(clip, SeekIndex::kDefaultEveryKeys, path);
+}
+
+// Queues the jump of every chained rotation track to `key` from a cursor at `from`
+// (none: a cold start); returns the most steps one must replay.
+uint32_t most_steps_for_jumps(const CompressedClip& clip, const runtime::TrackViews& views,
+                              const SeekIndex* index, std::mt19937& rng) {
+  uint32_t most = 0;
+  runtime::ChainCrossingBatch batch(clip.num_joints());
+  for (size_t j = 0; j < views.rotation.size(); ++j) {
+    const codec::TrackView& view = views.rotation[j];
+    if (!runtime::chained_animated(view)) continue;
+    const runtime::TrackSnapshots& seeks = index ? index->tracks().joints[j] : runtime::kNoSnapshots;
+    std::uniform_int_distribution<uint32_t> any_key(0, uint32_t(view.frames.size() - 2));
+    for (int i = 0; i < 60; ++i) {
+      std::optional<codec::RotationChainCursor> slot;
+      if (i % 2 == 1) codec::move_cursor(view, any_key(rng), slot);  // a cursor somewhere before or after
+      const uint32_t key = any_key(rng);
+      batch.add(view, slot, key, j, seeks);
+      most = std::max(most, batch.most_steps_queued());
+      EXPECT_LE(slot->key, key);
+      batch.abandon();
+    }
+  }
+  return most;
+}
+
+TEST(SeekIndex, AJumpReplaysFewerStepsThanItsSpacing) {
+  const CompressedClip& clip = long_chained_clip();
+  const runtime::TrackViews views = runtime::validated_track_views(clip);
+  std::mt19937 rng(11);
+  // Without an index a jump replays from the anchor: far more than 8 steps somewhere.
+  EXPECT_GE(most_steps_for_jumps(clip, views, nullptr, rng), 20u);
+  for (const uint32_t every : {1u, 4u, 8u, 16u}) {
+    const SeekIndex index(clip, every);
+    EXPECT_LT(most_steps_for_jumps(clip, views, &index, rng), every) << "every " << every;
+  }
+}
+
+TEST(SeekIndex, HoldsOneSnapshotEverySoManyKeysOfEachChainedRotationTrack) {
+  const CompressedClip& clip = long_chained_clip();
+  const runtime::TrackViews views = runtime::validated_track_views(clip);
+  for (const uint32_t every : {1u, 8u, 1000u}) {
+    const SeekIndex index(clip, every);
+    size_t expected = 0;
+    for (size_t j = 0; j < views.rotation.size(); ++j) {
+      const size_t segments = views.rotation[j].frames.size() - 1;
+      const size_t want = runtime::chained_animated(views.rotation[j]) ? (segments + every - 1) / every : 0;
+      EXPECT_EQ(index.tracks().joints[j].at.size(), want) << "joint " << j;
+      for (size_t i = 0; i < index.tracks().joints[j].at.size(); ++i)
+        EXPECT_EQ(index.tracks().joints[j].at[i].key, i * every);
+      expected += want;
+    }
+    EXPECT_GT(expected, 0u);
+    EXPECT_EQ(index.snapshots(), expected);
+    EXPECT_GE(index.bytes(), expected * sizeof(codec::RotationChainSnapshot));
+    EXPECT_EQ(index.every_keys(), every);
+    EXPECT_EQ(&index.clip(), &clip);
+  }
+}
+
+TEST(SeekIndex, OtherCodecsNeedNoSnapshots) {
+  for (const Codec codec : {Codec::velocity, Codec::expmap, Codec::keyframe}) {
+    const CompressedClip& clip = testing::compressed_synthetic(codec);
+    const SeekIndex index(clip);
+    EXPECT_EQ(index.snapshots(), 0u) << codec_name(codec);
+    Context indexed(clip, default_variant(codec), best_isa(), &index);
+    Context plain(clip, default_variant(codec), best_isa());
+    std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+    for (const double t : access_pattern(clip, 2)) {
+      sample(indexed, t, a);
+      sample(plain, t, b);
+      ASSERT_TRUE(same_bits(a, b)) << codec_name(codec) << " t=" << t;
+    }
+  }
+}
+
+TEST(SeekIndex, RejectsAZeroSpacingAndAnotherClip) {
+  const CompressedClip& clip = long_chained_clip();
+  try {
+    SeekIndex index(clip, 0);
+    ADD_FAILURE() << "every_keys 0 accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("every_keys"), std::string::npos) << e.what();
+  }
+  const CompressedClip copy = clip;  // the same data at another address: not this clip
+  const SeekIndex index(clip);
+  try {
+    Context context(copy, default_variant(copy.codec), Isa::scalar, &index);
+    ADD_FAILURE() << "an index of another clip object accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("seek index"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(clip.name), std::string::npos) << e.what();
+  }
+}
+
+// A corrupt chained track: the index fails to build, naming the clip and the joint;
+// or, where it builds, contexts with and without it fail at the same times and
+// agree elsewhere.
+TEST(SeekIndex, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
+  const CompressedClip& good = long_chained_clip();
+  int build_failures = 0, builds = 0;
+  for (size_t bit = good.payload.size() * 2; bit < good.payload.size() * 8 && build_failures < 5; bit += 97) {
+    CompressedClip clip = good;
+    clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
+    std::optional<SeekIndex> index;
+    try {
+      index.emplace(clip, 4);
+    } catch (const Error& e) {
+      ++build_failures;
+      const std::string what = e.what();
+      EXPECT_NE(what.find("seek index of clip '" + clip.name + "', joint "), std::string::npos) << what;
+      continue;
+    }
+    ++builds;
+    Context indexed(clip, default_variant(clip.codec), best_isa(), &*index);
+    Context plain(clip, default_variant(clip.codec), best_isa());
+    std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+    std::mt19937 rng{uint32_t(bit)};
+    std::uniform_real_distribution<double> any(0.0, clip.duration());
+    for (int i = 0; i < 30; ++i) {
+      const double t = any(rng);
+      bool indexed_fails = false, plain_fails = false;
+      try {
+        sample(indexed, t, a);
+      } catch (const Error&) {
+        indexed_fails = true;
+      }
+      try {
+        sample(plain, t, b);
+      } catch (const Error&) {
+        plain_fails = true;
+      }
+      ASSERT_EQ(indexed_fails, plain_fails) << "bit " << bit << " t=" << t;
+      if (!plain_fails) {
+        ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " t=" << t;
+      }
+    }
+  }
+  EXPECT_GT(build_failures, 0);
+  EXPECT_GT(builds, 0);
+}
+
+}  // namespace
+}  // namespace vela
