@@ -60,6 +60,32 @@ TEST(CompressCli, RefusesToOverwriteItsInput) {
   std::filesystem::remove(copy);
 }
 
+// Denser anchors: more stored poses (a shorter seek), a larger file.
+TEST(CompressCli, AnchorOptionsSetTheAnchorSpacing) {
+  VELA_REQUIRE_DATA();
+  const std::string input = vela::testing::data_dir() + "/acl/13_07.acl.sjson";
+  const auto temp = std::filesystem::temp_directory_path();
+  const std::string sparse = (temp / "vela_cli_anchors_64.vela").string();
+  const std::string dense = (temp / "vela_cli_anchors_16.vela").string();
+  CliRun r = run_cli("compress " + input + " -o " + sparse + " --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"anchor_keys\": 64"), std::string::npos) << r.out;
+  r = run_cli("compress " + input + " -o " + dense + " --anchor-keys 16 --anchor-seconds 1 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("\"anchor_keys\": 16"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"anchor_seconds\": 1"), std::string::npos) << r.out;
+  const vela::CompressedClip a = vela::load_vela(sparse), b = vela::load_vela(dense);
+  EXPECT_GT(b.anchor_keys.size(), a.anchor_keys.size() * 2);
+  EXPECT_GT(std::filesystem::file_size(dense), std::filesystem::file_size(sparse));
+  for (const char* bad : {"--anchor-keys 2.5", "--anchor-keys 0", "--anchor-seconds 0"}) {
+    r = run_cli("compress " + input + " -o " + dense + " " + bad);
+    EXPECT_NE(r.status, 0) << bad;
+    EXPECT_NE(r.out.find(std::string(bad).substr(2, 10)), std::string::npos) << bad << ": " << r.out;
+  }
+  std::filesystem::remove(sparse);
+  std::filesystem::remove(dense);
+}
+
 TEST(CompressCli, RejectsUnknownCodecAndMissingOutput) {
   VELA_REQUIRE_DATA();
   const std::string input = vela::testing::data_dir() + "/acl/09_02.acl.sjson";

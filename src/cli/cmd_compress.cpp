@@ -1,5 +1,7 @@
 // `vela compress IN -o OUT.vela [--codec C] [--decoder VARIANT] [--error E] [--shell D]
-//  [--json]`: compress a clip within an error bound and write it as a .vela file.
+//  [--anchor-keys N] [--anchor-seconds S] [--json]`: compress a clip within an error
+// bound and write it as a .vela file. The anchor options (velocity-chained) trade size
+// for the length of a seek (vela/compress.h).
 #include <cstdio>
 #include <filesystem>
 #include <string>
@@ -33,6 +35,15 @@ int run_compress(Args& args) {
   if (const auto variant = args.take_value("--decoder")) settings.variant = parse_variant(*variant);
   settings.error = args.take_double("--error", settings.error);
   settings.shell = args.take_double("--shell", settings.shell);
+  const double anchor_keys = args.take_double("--anchor-keys", settings.anchor_keys);
+  if (!(anchor_keys >= 1 && anchor_keys <= 1e6) || anchor_keys != double(uint32_t(anchor_keys))) {
+    char text[64];
+    std::snprintf(text, sizeof text, "%g", anchor_keys);
+    throw Error(std::string("option --anchor-keys: ") + text + " is not a whole number in [1, 1000000]");
+  }
+  settings.anchor_keys = uint32_t(anchor_keys);
+  settings.anchor_seconds = args.take_double("--anchor-seconds", settings.anchor_seconds);
+  if (!(settings.anchor_seconds > 0)) throw Error("option --anchor-seconds: must be more than 0 seconds");
   const std::string input = args.take_positional("input clip");
   args.finish();
   if (!output) throw Error("missing -o OUT.vela");
@@ -51,7 +62,9 @@ int run_compress(Args& args) {
     o.add("input", input).add("output", *output).add("codec", codec_name(settings.codec));
     o.add("variant", variant_name(settings.variant))
         .add("error", settings.error)
-        .add("shell", settings.shell);
+        .add("shell", settings.shell)
+        .add("anchor_keys", double(settings.anchor_keys))
+        .add("anchor_seconds", settings.anchor_seconds);
     o.add("raw_bytes", double(result.raw_bytes)).add("compressed_bytes", double(result.compressed_bytes));
     o.add("file_bytes", double(file_bytes)).add("ratio", ratio);
     o.add("max_error", result.error.max_error).add("mean_error", result.error.mean_error);
@@ -72,7 +85,8 @@ int run_compress(Args& args) {
 
 const Register kRegister("compress",
                          "compress IN -o OUT.vela [--codec velocity|velocity-chained|expmap|keyframe] "
-                         "[--decoder VARIANT] [--error E] [--shell D] [--json]",
+                         "[--decoder VARIANT] [--error E] [--shell D] [--anchor-keys N] [--anchor-seconds S] "
+                         "[--json]",
                          run_compress);
 
 }  // namespace
