@@ -93,8 +93,8 @@ class Summary {
     std::fprintf(out_,
                  "Cells: time, then `×a` = speed-up against the scalar straightforward decoder (same clip, "
                  "mode and run; velocity_chained data for the expmap and keyframe codecs' rows when the "
-                 "codec has no straightforward decoder), `×b` = speed-up of this ISA against scalar for the "
-                 "same decoder.\n");
+                 "codec has no straightforward decoder; for the *_indexed modes, the same mode without the "
+                 "SeekIndex), `×b` = speed-up of this ISA against scalar for the same decoder.\n");
     for (size_t clip = 0; clip < clips().size(); ++clip)
       for (const char* mode : {"sequential", "sequential_soa", "no_crossing", "random", "random_indexed",
                                "cold", "cold_indexed"})
@@ -111,10 +111,12 @@ class Summary {
     return it == playback_.end() ? nullptr : it->second;
   }
 
-  // The scalar straightforward decoder of the same codec, else of velocity_chained, else velocity.
+  // The scalar straightforward decoder of the same codec, else of velocity_chained, else
+  // velocity; for the *_indexed modes, without the index (what the index gains).
   const Measured* baseline(size_t clip, const std::string& mode, Codec codec) const {
+    const std::string plain = mode.substr(0, mode.find("_indexed"));
     for (const Codec c : {codec, Codec::velocity_chained, Codec::velocity})
-      if (const Measured* m = find(clip, mode, c, Variant::straightforward, Isa::scalar)) return m;
+      if (const Measured* m = find(clip, plain, c, Variant::straightforward, Isa::scalar)) return m;
     return nullptr;
   }
 

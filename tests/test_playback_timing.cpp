@@ -12,6 +12,7 @@
 #include "vela/compress.h"
 #include "vela/error.h"
 #include "vela/playback_timing.h"
+#include "vela/seek_index.h"
 #include "vela/synthetic.h"
 #include "vela/vela_file.h"
 
@@ -194,7 +195,11 @@ TEST_F(BenchCommand, ASeekIndexIsReportedWithItsSpacingAndSize) {
   ASSERT_EQ(status, 0) << out;
   EXPECT_NE(out.find("\"seek_index_keys\": 4,"), std::string::npos) << out;  // top level
   EXPECT_NE(out.find("\"seek_index_keys\": 4}"), std::string::npos) << out;  // the result's
-  EXPECT_EQ(out.find("\"seek_index_bytes\": 0,"), std::string::npos) << out;
+  const SeekIndex same(small_clip(), 4);                                     // the file holds this clip
+  ASSERT_GT(same.snapshots(), 0u);
+  EXPECT_NE(out.find("\"seek_index_bytes\": " + std::to_string(same.bytes()) + ","), std::string::npos)
+      << same.bytes() << "\n"
+      << out;
   const std::string plain = run_tool("bench " + path_ + " --mode random --poses 8 --json", status);
   ASSERT_EQ(status, 0) << plain;
   EXPECT_NE(plain.find("\"seek_index_keys\": 0}"), std::string::npos) << plain;

@@ -3,6 +3,7 @@
 // the index's spacing (and more without it), and the errors a caller can provoke.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <optional>
 #include <random>
@@ -17,6 +18,7 @@
 #include "runtime_test_clips.h"
 #include "vela/compress.h"
 #include "vela/error.h"
+#include "vela/playback_timing.h"
 #include "vela/readers.h"
 #include "vela/runtime.h"
 #include "vela/seek_index.h"
@@ -123,7 +125,36 @@ TEST(SeekIndex, AJumpReplaysFewerStepsThanItsSpacing) {
   EXPECT_GE(most_steps_for_jumps(clip, views, nullptr, rng), 20u);
   for (const uint32_t every : {1u, 4u, 8u, 16u}) {
     const SeekIndex index(clip, every);
-    EXPECT_LT(most_steps_for_jumps(clip, views, &index, rng), every) << "every " << every;
+    // (One step on is a walk, never a restart: sequential playback with every_keys 1.)
+    EXPECT_LE(most_steps_for_jumps(clip, views, &index, rng), std::max(every - 1, 1u)) << "every " << every;
+  }
+}
+
+// Playing forward never restarts a cursor, whatever the spacing: one step on walks.
+TEST(SeekIndex, PlayingForwardWalksOneKeyOnWithoutRestarting) {
+  const CompressedClip& clip = long_chained_clip();
+  const runtime::TrackViews views = runtime::validated_track_views(clip);
+  const SeekIndex index(clip, 1);
+  runtime::ChainCrossingBatch batch(clip.num_joints());
+  for (size_t j = 0; j < views.rotation.size(); ++j) {
+    const codec::TrackView& view = views.rotation[j];
+    if (!runtime::chained_animated(view)) continue;
+    std::optional<codec::RotationChainCursor> slot;
+    codec::move_cursor(view, 0, slot);
+    size_t walks = 0;
+    for (uint32_t key = 1; size_t(key) + 1 < view.frames.size(); ++key) {
+      // A restart lands on the snapshot at `key` itself: nothing queued. Only at an
+      // anchor, where the pose is stored and a walk too would restart.
+      const bool anchor = std::binary_search(view.anchors.begin(), view.anchors.end(), key);
+      const bool queued = batch.add(view, slot, key, j, index.tracks().joints[j]);
+      ASSERT_EQ(queued, !anchor) << "joint " << j << " key " << key;
+      if (!queued) continue;
+      ASSERT_EQ(batch.most_steps_queued(), 1u) << "joint " << j << " key " << key;
+      batch.abandon();
+      codec::move_cursor(view, key, slot);  // the step the queue would have taken
+      ++walks;
+    }
+    EXPECT_GT(walks, 0u);
   }
 }
 
@@ -165,6 +196,50 @@ TEST(SeekIndex, OtherCodecsNeedNoSnapshots) {
   }
 }
 
+// One index, many instances on two threads (sample_batch): each as without it.
+TEST(SeekIndex, OneIndexServesACrowdOnTwoThreads) {
+  const CompressedClip& clip = long_chained_clip();
+  const SeekIndex index(clip);
+  constexpr size_t kInstances = 24;
+  std::vector<Context> indexed, plain;
+  std::vector<std::vector<Transformf>> a(kInstances, std::vector<Transformf>(clip.num_joints()));
+  std::vector<std::vector<Transformf>> b = a;
+  for (size_t i = 0; i < kInstances; ++i) {
+    indexed.emplace_back(clip, default_variant(clip.codec), best_isa(), &index);
+    plain.emplace_back(clip, default_variant(clip.codec), best_isa());
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> any(0.0, clip.duration());
+  for (int round = 0; round < 20; ++round) {
+    std::vector<Instance> with, without;
+    for (size_t i = 0; i < kInstances; ++i) {
+      const double t = any(rng);
+      with.push_back({&indexed[i], t, a[i]});
+      without.push_back({&plain[i], t, b[i]});
+    }
+    sample_batch(with, 2);
+    sample_batch(without, 1);
+    for (size_t i = 0; i < kInstances; ++i)
+      ASSERT_TRUE(same_bits(a[i], b[i])) << "round " << round << " " << i;
+  }
+}
+
+TEST(SeekIndex, AMovedIndexKeepsWorkingAndTheMovedFromOneThrows) {
+  const CompressedClip& clip = long_chained_clip();
+  SeekIndex first(clip, 4);
+  const size_t snapshots = first.snapshots();
+  SeekIndex second(std::move(first));
+  EXPECT_EQ(second.snapshots(), snapshots);
+  Context context(clip, default_variant(clip.codec), best_isa(), &second);
+  Context plain(clip, default_variant(clip.codec), best_isa());
+  std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+  sample(context, 0.37 * clip.duration(), a);
+  sample(plain, 0.37 * clip.duration(), b);
+  EXPECT_TRUE(same_bits(a, b));
+  EXPECT_THROW(first.snapshots(), Error);  // NOLINT(bugprone-use-after-move): what is tested
+  EXPECT_THROW(Context(clip, default_variant(clip.codec), best_isa(), &first), Error);
+}
+
 TEST(SeekIndex, RejectsAZeroSpacingAndAnotherClip) {
   const CompressedClip& clip = long_chained_clip();
   try {
@@ -182,6 +257,10 @@ TEST(SeekIndex, RejectsAZeroSpacingAndAnotherClip) {
     EXPECT_NE(std::string(e.what()).find("seek index"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find(clip.name), std::string::npos) << e.what();
   }
+  PlaybackTimingSettings timing;
+  timing.variant = default_variant(copy.codec);
+  timing.seek_index = &index;
+  EXPECT_THROW(time_playback(copy, timing), Error);
 }
 
 // A corrupt chained track: the index fails to build, naming the clip and the joint;

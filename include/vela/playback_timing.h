@@ -8,9 +8,10 @@
 
 #include "vela/compressed_clip.h"
 #include "vela/runtime.h"
-#include "vela/seek_index.h"
 
 namespace vela {
+
+class SeekIndex;  // vela/seek_index.h
 
 enum class PlaybackMode : uint8_t {
   sequential = 0,  // 60 Hz (playback_rate) forward, looping; one persistent context (the game case)

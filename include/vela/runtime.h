@@ -9,9 +9,10 @@
 
 #include "vela/compressed_clip.h"
 #include "vela/math.h"
-#include "vela/seek_index.h"
 
 namespace vela {
+
+class SeekIndex;  // vela/seek_index.h
 
 enum class Isa : uint8_t { scalar = 0, sse2 = 1, sse41 = 2, avx2 = 3, avx512 = 4 };
 

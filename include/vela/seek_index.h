@@ -19,9 +19,12 @@ namespace vela {
 // Build one per clip, once, and give it to that clip's Contexts: any number of
 // them, on any threads (it is never written after construction). Poses are bit for
 // bit the same with or without it. Memory: bytes(), 72 bytes per every_keys keys of
-// each animated velocity_chained rotation track (translation and scale tracks
-// already skip whole blocks when they seek). Other codecs decode any key directly:
-// their index holds nothing.
+// each animated velocity_chained rotation track, plus 24 bytes per joint. (Chained
+// translation and scale tracks replay from their anchor too, but a step there is
+// three additions, not a quaternion product: they are not indexed.) Other codecs
+// decode any key directly: their index holds nothing.
+//
+// A moved-from index holds nothing either: any use of it throws vela::Error.
 class SeekIndex {
  public:
   // Walks every animated velocity_chained rotation track of `clip`, which must
@@ -40,7 +43,7 @@ class SeekIndex {
   size_t bytes() const;      // memory held
 
   struct Tracks;  // (internal: runtime/seek_index_tracks.h)
-  const Tracks& tracks() const { return *tracks_; }
+  const Tracks& tracks() const;
 
  private:
   std::unique_ptr<Tracks> tracks_;

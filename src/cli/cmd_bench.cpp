@@ -20,6 +20,7 @@
 #include "vela/error.h"
 #include "vela/playback_timing.h"
 #include "vela/runtime.h"
+#include "vela/seek_index.h"
 #include "vela/vela_file.h"
 
 namespace vela::cli {
@@ -195,8 +196,7 @@ const Register kBench(
     "bench",
     "bench FILE.vela [--isa all|ISA] [--variant all|V] [--mode all|sequential|random|cold] "
     "[--layout transforms|soa] [--repetitions N] [--poses N] [--seek-index K] [--wall] [--json]   "
-    "playback "
-    "speed: median and spread",
+    "playback speed: median and spread",
     run_bench);
 
 }  // namespace

@@ -27,7 +27,6 @@ inline void velocity_axis_angle(const Vec3d& v, Vec3d& axis, double& angle) {
 
 // A rotation track at `key`: the reader has just read the key's velocity.
 struct RotationChainCursor {
-  explicit RotationChainCursor(const grid::Reader& r) : reader(r) {}
   // With its reader at an anchor's block (built in place).
   RotationChainCursor(const TrackView& view, const grid::Layout& l, size_t anchor_index)
       : reader(view, l, anchor_index) {}
@@ -86,15 +85,32 @@ inline void read_next_velocity(RotationChainCursor& c) {
 
 // A translation or scale track at `key`: the reader has just read its displacement.
 struct VectorChainCursor {
-  explicit VectorChainCursor(const grid::Reader& r) : reader(r) {}
   VectorChainCursor(const TrackView& view, const grid::Layout& l, size_t anchor_index)
       : reader(view, l, anchor_index) {}
+  VectorChainCursor(const TrackView& view, const grid::Layout& l, uint32_t block, uint64_t block_at)
+      : reader(view, l, block, block_at) {}
   grid::Reader reader;
   uint32_t key = 0;
   size_t next_anchor = 0;
   Vec3d value;         // at `key`
   Vec3d displacement;  // of the key's segment, on its block's grid
 };
+
+// Builds `cursor` (either kind) in place at `key`, whose block starts at payload bit
+// `block_at`, its reader just past the key's value `grid_value` (grid step × integer:
+// what the next change is counted from), `next_anchor` the first anchor after it.
+// The caller then sets the chain's state at `key` (pose or value, and the velocity or
+// displacement). Throws vela::Error if the block is corrupt: the cursor must be
+// dropped then.
+template <class Cursor>
+Cursor& emplace_cursor_at(const TrackView& view, const grid::Layout& l, uint32_t key, uint64_t block_at,
+                          const Vec3d& grid_value, size_t next_anchor, std::optional<Cursor>& cursor) {
+  Cursor& c = cursor.emplace(view, l, key / kChainedBlockKeys, block_at);
+  c.reader.seek(key + 1, {grid_value.x, grid_value.y, grid_value.z});
+  c.key = key;
+  c.next_anchor = next_anchor;
+  return c;
+}
 
 // Whether walking a cursor forward from `at` (the first anchor after it: index
 // `next_anchor`) to `key` passes no anchor (else starting at the anchor is nearer).
@@ -153,7 +169,7 @@ std::optional<size_t> resumable(const TrackView& view, const Segment* previous, 
 void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<RotationChainCursor>& cursor);
 
 // Puts `cursor` where `snapshot` (taken on this track) was taken, built in place.
-// Throws vela::Error if the snapshot's block is corrupt.
+// Throws vela::Error if the snapshot's block is corrupt (the cursor must be dropped).
 void restore_cursor(const TrackView& view, const RotationChainSnapshot& snapshot,
                     std::optional<RotationChainCursor>& cursor);
 

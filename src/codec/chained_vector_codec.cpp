@@ -120,16 +120,12 @@ void step(VectorChainCursor& c) {
 }
 
 // A cursor at the key of `s`, a decoded segment of this track (its block known).
-VectorChainCursor cursor_at_segment(const TrackView& view, const VectorSegment& s, size_t next_anchor) {
-  VectorChainCursor c{
-      grid::Reader(view, grid::vector_layout(view.header), s.key / kChainedBlockKeys, s.block_bit - 1)};
-  const Vec3d& d = s.displacement;
-  c.reader.seek(s.key + 1, {d.x, d.y, d.z});
-  c.key = s.key;
-  c.next_anchor = next_anchor;
+void emplace_at_segment(const TrackView& view, const VectorSegment& s, size_t next_anchor,
+                        std::optional<VectorChainCursor>& cursor) {
+  VectorChainCursor& c = emplace_cursor_at(view, grid::vector_layout(view.header), s.key, s.block_bit - 1,
+                                           s.displacement, next_anchor, cursor);
   c.value = s.value;
-  c.displacement = d;
-  return c;
+  c.displacement = s.displacement;
 }
 
 }  // namespace
@@ -154,7 +150,7 @@ VectorSegment decode_chained_vector_key(const TrackView& view, uint32_t key, con
   if (previous && grid::is_track_segment(view, *previous) && previous->key == key) return *previous;
   std::optional<VectorChainCursor> cursor;
   if (const std::optional<size_t> next_anchor = resumable(view, previous, key))
-    cursor = cursor_at_segment(view, *previous, *next_anchor);
+    emplace_at_segment(view, *previous, *next_anchor, cursor);
   return chained_vector_segment(view, key, cursor);
 }
 

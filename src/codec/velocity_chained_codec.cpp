@@ -115,17 +115,15 @@ void step(RotationChainCursor& c) {
   read_next_velocity(c);
 }
 
-// A cursor at `at.key`, whose block starts at payload bit `at.block_at`, with the
-// key's pose and grid velocity (what the next change is counted from).
-void emplace_cursor(const TrackView& view, const RotationChainSnapshot& at,
-                    std::optional<RotationChainCursor>& cursor) {
+// A cursor at the key of `s`, a decoded segment of this track (its block known):
+// the segment's pose is the key's, and its grid velocity what the next change is
+// counted from.
+void emplace_at_segment(const TrackView& view, const RotationSegment& s, size_t next_anchor,
+                        std::optional<RotationChainCursor>& cursor) {
   RotationChainCursor& c =
-      cursor.emplace(view, layout_of(view.header), at.key / kChainedBlockKeys, at.block_at);
-  c.reader.seek(at.key + 1, {at.vector.x, at.vector.y, at.vector.z});
-  c.key = at.key;
-  c.next_anchor = at.next_anchor;
-  c.pose = at.pose;
-  c.vector = at.vector;
+      emplace_cursor_at(view, layout_of(view.header), s.key, s.block_bit - 1, s.v0, next_anchor, cursor);
+  c.pose = s.q;
+  c.vector = s.v0;
 }
 
 RotationSegment segment_at(const TrackView& view, const RotationChainCursor& c) {
@@ -155,12 +153,10 @@ void start_at_anchor(const TrackView& view, size_t anchor_index, std::optional<R
 
 void restore_cursor(const TrackView& view, const RotationChainSnapshot& snapshot,
                     std::optional<RotationChainCursor>& cursor) {
-  try {
-    emplace_cursor(view, snapshot, cursor);
-  } catch (...) {
-    cursor.reset();
-    throw;
-  }
+  RotationChainCursor& c = emplace_cursor_at(view, layout_of(view.header), snapshot.key, snapshot.block_at,
+                                             snapshot.vector, snapshot.next_anchor, cursor);
+  c.pose = snapshot.pose;
+  c.vector = snapshot.vector;
 }
 
 void throw_no_segment_at(uint32_t key) {
@@ -188,9 +184,7 @@ RotationSegment decode_velocity_chained_key(const TrackView& view, uint32_t key,
   if (previous && grid::is_track_segment(view, *previous) && previous->key == key) return *previous;
   std::optional<RotationChainCursor> cursor;
   if (const std::optional<size_t> next_anchor = resumable(view, previous, key))
-    emplace_cursor(
-        view, {previous->q, previous->v0, previous->block_bit - 1, previous->key, uint32_t(*next_anchor)},
-        cursor);
+    emplace_at_segment(view, *previous, *next_anchor, cursor);
   return chained_rotation_segment(view, key, cursor);
 }
 

@@ -28,7 +28,8 @@ class ChainCrossingBatch {
   explicit ChainCrossingBatch(size_t chained_tracks) { pending_.reserve(chained_tracks); }
 
   // Sets out `joint`'s animated chained rotation track for `key`: its cursor (in
-  // `slot`) stays if it can walk there in fewer steps than `seeks` are apart, else it
+  // `slot`) stays if it can walk there in fewer steps than `seeks` are apart (or in
+  // one), else it
   // starts at the nearer of the anchor and the snapshot before `key`. If the cursor
   // is at `key` already, returns false: the caller writes the segment from it. Else
   // queues the steps for flush() and returns true. Throws vela::Error if `key` starts
@@ -72,10 +73,10 @@ inline bool ChainCrossingBatch::add(const codec::TrackView& view,
                                     size_t joint, const TrackSnapshots& seeks) {
   // As codec::walk_to: forward from the cursor if no anchor lies between (and `key`
   // starts a segment: the next key does if it is not the track's last) nor a
-  // snapshot (a whole every_keys steps away), else from the anchor or the snapshot
-  // at or before `key`.
+  // snapshot (a whole every_keys steps away, and more than one), else from the
+  // anchor or the snapshot at or before `key`.
   const bool walks = slot && codec::can_walk(view.anchors, slot->key, slot->next_anchor, key) &&
-                     size_t(key) + 1 < view.frames.size() && key - slot->key < seeks.every_keys;
+                     size_t(key) + 1 < view.frames.size() && key - slot->key < seeks.walk_below;
   if (!walks) restart(view, slot, key, seeks);
   if (slot->key == key) return false;
   pending_.push_back({&slot, &view, joint, key - slot->key});

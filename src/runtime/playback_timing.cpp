@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "vela/error.h"
+#include "vela/seek_index.h"
 
 namespace vela {
 

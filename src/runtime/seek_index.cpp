@@ -2,6 +2,7 @@
 // kept every `every_keys` keys.
 #include "vela/seek_index.h"
 
+#include <algorithm>
 #include <optional>
 #include <string>
 
@@ -49,19 +50,24 @@ SeekIndex::SeekIndex(const CompressedClip& clip, uint32_t every_keys) : tracks_(
   t.joints.resize(views.rotation.size());
   for (size_t j = 0; j < t.joints.size(); ++j)
     if (first[j + 1] > first[j])
-      t.joints[j] = {std::span(t.snapshots).subspan(first[j], first[j + 1] - first[j]), every_keys};
+      t.joints[j] = {std::span(t.snapshots).subspan(first[j], first[j + 1] - first[j]), every_keys,
+                     std::max(every_keys, 2u)};
 }
 
 SeekIndex::~SeekIndex() = default;
 SeekIndex::SeekIndex(SeekIndex&&) noexcept = default;
 SeekIndex& SeekIndex::operator=(SeekIndex&&) noexcept = default;
 
-const CompressedClip& SeekIndex::clip() const { return *tracks_->clip; }
-uint32_t SeekIndex::every_keys() const { return tracks_->every_keys; }
-size_t SeekIndex::snapshots() const { return tracks_->snapshots.size(); }
+const SeekIndex::Tracks& SeekIndex::tracks() const {
+  if (!tracks_) throw Error("SeekIndex: used after it was moved from");
+  return *tracks_;
+}
+const CompressedClip& SeekIndex::clip() const { return *tracks().clip; }
+uint32_t SeekIndex::every_keys() const { return tracks().every_keys; }
+size_t SeekIndex::snapshots() const { return tracks().snapshots.size(); }
 size_t SeekIndex::bytes() const {
-  return sizeof(Tracks) + tracks_->snapshots.capacity() * sizeof(codec::RotationChainSnapshot) +
-         tracks_->joints.capacity() * sizeof(runtime::TrackSnapshots);
+  return sizeof(Tracks) + tracks().snapshots.capacity() * sizeof(codec::RotationChainSnapshot) +
+         tracks().joints.capacity() * sizeof(runtime::TrackSnapshots);
 }
 
 }  // namespace vela
