@@ -19,9 +19,12 @@ struct CompressSettings {
   double error = 0.01;  // max object-space virtual-vertex error, clip units
   double shell = 3.0;   // virtual-vertex distance; 0 uses each joint's vertex_distance
   // velocity_chained: store a full pose at least every `anchor_keys` keys and
-  // every `anchor_seconds` seconds. This bounds the cost of a seek (a replay of at
-  // most anchor_keys − 1 segments; sequential playback never replays) against size:
-  // on 104_30, 16 keys / 1 s gives 18.8:1, 32 / 2 s 19.5:1, 64 / 4 s 19.9:1.
+  // every `anchor_seconds` seconds (anchors start blocks of 16 keys). This bounds the
+  // cost of a seek (a replay of at most anchor_keys − 1 segments; sequential playback
+  // never replays) against size: on 13_07, 64 keys / 4 s gives 34.6:1 and a random
+  // access of 10.3 µs (AVX-512), 32 / 2 s 33.0:1 and 6.6 µs, 16 / 1 s 30.9:1 and
+  // 4.3 µs. A runtime SeekIndex (vela/seek_index.h) shortens seeks further without
+  // touching the file, for memory.
   uint32_t anchor_keys = 64;
   double anchor_seconds = 4.0;
 };

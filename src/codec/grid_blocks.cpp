@@ -24,8 +24,9 @@ uint64_t block_bits(const BlockWidths& w, uint32_t keys) {
 // The flag is read first: a short last block need not hold a fresh header's bits.
 BlockWidths read_widths(const quant::BitReader& in, uint64_t at) {
   BlockWidths w;
-  w.fresh = in.read(at, 1) != 0;
-  w.coarsening = uint8_t(in.read(at + 1, kCoarseningBits));
+  const uint64_t flags = in.read(at, 1 + kCoarseningBits);  // fresh, then the coarsening
+  w.fresh = (flags & 1) != 0;
+  w.coarsening = uint8_t(flags >> 1);
   const uint64_t packed = in.read(at + 1 + kCoarseningBits, (w.fresh ? 6 : 3) * kWidthBits);
   for (int c = 0; c < 3; ++c) {
     w.change[c] = uint8_t((packed >> (kWidthBits * c)) & 31);
@@ -233,8 +234,9 @@ Reader::Fields Reader::fields_of(const BlockWidths& w, bool first_key) {
     const int width = w.width(first_key, c);
     f.widths[c] = width;
     f.shift[c] = uint8_t(shift);
-    f.mask[c] = width == 0 ? 0 : (uint64_t(1) << width) - 1;
-    f.bias[c] = width == 0 ? 0 : int64_t(1) << (width - 1);
+    // (Widths are at most 31: both are 0 for width 0 without a branch.)
+    f.mask[c] = (uint64_t(1) << width) - 1;
+    f.bias[c] = int64_t((uint64_t(1) << width) >> 1);
     shift += width;
   }
   f.total = shift;
