@@ -3,19 +3,22 @@
 //
 // Contract: deserialize_vela either throws vela::Error or returns a clip that
 // serializes again, loads back equal field by field, and samples (reference and
-// run-time paths) without any error: a clip the loader accepts is a good clip.
+// run-time paths, the latter with a SeekIndex too, to the same bits) without any
+// error: a clip the loader accepts is a good clip.
 // Each input is tried twice: as is (almost always stopped by the checksum) and
 // with its declared size and checksum made right (a hostile file), so that
 // mutations reach every validation step.
 #pragma once
 
 #include <cstdint>
+#include <cstring>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "vela/error.h"
 #include "vela/runtime.h"
+#include "vela/seek_index.h"
 #include "vela/vela_file.h"
 
 namespace vela::fuzz {
@@ -59,9 +62,16 @@ inline std::string check_vela_bytes(std::span<const uint8_t> bytes) {
   std::vector<Transformf> pose(clip.num_joints());
   try {
     Context context(clip, clip.variant, Isa::scalar);
-    for (const double fraction : {-0.1, 0.0, 0.37, 0.5, 1.0, 1.2}) {
+    const SeekIndex index(clip, 3);  // walks every chained key: must succeed on an accepted clip
+    Context indexed(clip, clip.variant, Isa::scalar, &index);
+    std::vector<Transformf> indexed_pose(clip.num_joints());
+    for (const double fraction : {-0.1, 0.0, 0.37, 0.5, 1.0, 1.2, 0.2}) {
       sample_reference(clip, clip.duration() * fraction, reference);
       sample(context, clip.duration() * fraction, pose);
+      sample(indexed, clip.duration() * fraction, indexed_pose);
+      if (std::memcmp(pose.data(), indexed_pose.data(), pose.size() * sizeof(Transformf)) != 0)
+        return "a context with a seek index samples other bits at " + std::to_string(fraction) +
+               " of the clip";
     }
   } catch (const Error& e) {
     return std::string("accepted clip does not sample: ") + e.what();

@@ -47,6 +47,14 @@ RotationSegment animated_rotation(const codec::TrackView& view, uint32_t frame, 
   return s;
 }
 
+// An animated velocity_chained track's segment, from its cursor (or, without a slot,
+// from the anchor).
+VectorSegment chained_vector(const codec::TrackView& view, uint32_t frame, VectorCache& cache) {
+  std::optional<codec::VectorChainCursor> from_anchor;
+  return codec::chained_vector_segment(view, key_of(view, frame, cache.segment),
+                                       cache.chain ? *cache.chain : from_anchor);
+}
+
 }  // namespace
 
 TrackViews validated_track_views(const CompressedClip& clip) {
@@ -70,7 +78,7 @@ void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t fr
       cache.segment = constant_rotation(bind);
       return;
     case TrackKind::constant:
-      cache.segment = constant_rotation(codec::decode_rotation(view, frame, bind, nullptr).q);
+      cache.segment = codec::decode_rotation(view, frame, bind, nullptr);  // (a constant segment already)
       return;
     case TrackKind::animated:
       cache.segment = animated_rotation(view, frame, cache);
@@ -79,16 +87,19 @@ void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t fr
 }
 
 void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache) {
-  VectorSegment s;
-  std::optional<codec::VectorChainCursor> from_anchor;
-  if (view.header.kind == TrackKind::animated && view.codec == Codec::velocity_chained)
-    s = codec::chained_vector_segment(view, key_of(view, frame, cache.segment),
-                                      cache.chain ? *cache.chain : from_anchor);
-  else if (view.header.kind == TrackKind::bind)
-    s = constant_vector(bind);
-  else
-    s = codec::decode_vector(view, frame, bind);
-  if (view.header.kind == TrackKind::constant || s.frame1 == kForever) s = constant_vector(s.value);
+  switch (view.header.kind) {
+    case TrackKind::bind:
+      cache.segment = constant_vector(bind);
+      return;
+    case TrackKind::constant:
+      cache.segment = codec::decode_vector(view, frame, bind);  // (a constant segment already)
+      return;
+    case TrackKind::animated:
+      break;
+  }
+  VectorSegment s = view.codec == Codec::velocity_chained ? chained_vector(view, frame, cache)
+                                                          : codec::decode_vector(view, frame, bind);
+  if (s.frame1 == kForever) s = constant_vector(s.value);
   cache.segment = s;
 }
 
