@@ -11,18 +11,21 @@ namespace vela {
 
 // A velocity_chained key's pose is not stored: it is where the segment before it
 // ends. So a Context that jumps to a time (random access, a cold start, a seek)
-// replays each animated rotation track from the anchor before its key, up to
-// anchor_keys − 1 chain steps (CompressSettings: 64 by default). A SeekIndex keeps
+// replays each animated rotation track from the anchor before its key: up to
+// anchor_keys − 1 chain steps (CompressSettings: 64 by default; anchors start blocks
+// of 16 keys, so the spacing is rounded up to a multiple of 16). A SeekIndex keeps
 // each such track's decoder state every `every_keys` keys, so that a jump replays
-// fewer than every_keys steps. Sequential playback does not need it.
+// fewer than every_keys steps. Sequential playback does not need it: a cursor one
+// key before its key walks on (a pose that crosses every_keys keys or more restores
+// from the snapshot instead, which is fewer steps).
 //
 // Build one per clip, once, and give it to that clip's Contexts: any number of
 // them, on any threads (it is never written after construction). Poses are bit for
 // bit the same with or without it. Memory: bytes(), 72 bytes per every_keys keys of
-// each animated velocity_chained rotation track, plus 24 bytes per joint. (Chained
-// translation and scale tracks replay from their anchor too, but a step there is
-// three additions, not a quaternion product: they are not indexed.) Other codecs
-// decode any key directly: their index holds nothing.
+// each animated velocity_chained rotation track, plus 24 bytes per joint and 64 for
+// the index. (Chained translation and scale tracks replay from their anchor too, but
+// a step there is three additions, not a quaternion product: they are not indexed.)
+// Other codecs decode any key directly: their index holds no snapshots.
 //
 // A moved-from index holds nothing either: any use of it throws vela::Error.
 class SeekIndex {
