@@ -21,8 +21,8 @@ struct CompressSettings {
   // velocity_chained: store a full pose at least every `anchor_keys` keys and
   // every `anchor_seconds` seconds (anchors start blocks of 16 keys). This bounds the
   // cost of a seek (a replay of at most anchor_keys − 1 segments, the spacing rounded
-  // up to a multiple of 16; sequential playback
-  // never replays) against size: on 13_07, 64 keys / 4 s gives 34.6:1, 32 / 2 s
+  // up to a multiple of 16; sequential playback never replays) against size: on
+  // 13_07, 64 keys / 4 s gives 34.6:1, 32 / 2 s
   // 33.0:1 with random access 1.5× faster, 16 / 1 s 30.9:1 and 2.3× faster (81_18:
   // 25.5, 24.6, 23.5:1). A runtime SeekIndex (vela/seek_index.h) shortens seeks
   // without touching the file, for memory.

@@ -67,19 +67,8 @@ std::vector<PlaybackMode> chosen_modes(const std::string& text) {
 
 // A whole number in [1, max] given as `name N`, or nothing if the option is absent.
 std::optional<uint32_t> whole_number(Args& args, const std::string& name, uint32_t max) {
-  const std::optional<std::string> text = args.take_value(name);
-  if (!text) return std::nullopt;
-  size_t used = 0;
-  unsigned long long value = 0;
-  try {
-    value = std::stoull(*text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text->size() || (*text)[0] == '-' || value < 1 || value > max)
-    throw Error("option " + name + ": '" + *text + "' is not a whole number in [1, " + std::to_string(max) +
-                "]");
-  return uint32_t(value);
+  const std::optional<uint64_t> value = args.take_whole(name, 1, max);
+  return value ? std::optional<uint32_t>(uint32_t(*value)) : std::nullopt;
 }
 
 std::string result_json(const PlaybackTiming& t) {

@@ -35,13 +35,8 @@ int run_compress(Args& args) {
   if (const auto variant = args.take_value("--decoder")) settings.variant = parse_variant(*variant);
   settings.error = args.take_double("--error", settings.error);
   settings.shell = args.take_double("--shell", settings.shell);
-  const double anchor_keys = args.take_double("--anchor-keys", settings.anchor_keys);
-  if (!(anchor_keys >= 1 && anchor_keys <= 1e6) || anchor_keys != double(uint32_t(anchor_keys))) {
-    char text[64];
-    std::snprintf(text, sizeof text, "%g", anchor_keys);
-    throw Error(std::string("option --anchor-keys: ") + text + " is not a whole number in [1, 1000000]");
-  }
-  settings.anchor_keys = uint32_t(anchor_keys);
+  settings.anchor_keys =
+      uint32_t(args.take_whole("--anchor-keys", 1, 1000000).value_or(settings.anchor_keys));
   settings.anchor_seconds = args.take_double("--anchor-seconds", settings.anchor_seconds);
   if (!(settings.anchor_seconds > 0)) throw Error("option --anchor-seconds: must be more than 0 seconds");
   const std::string input = args.take_positional("input clip");

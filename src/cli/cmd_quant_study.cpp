@@ -172,22 +172,6 @@ std::filesystem::path data_dir_from(Args& args) {
   return VELA_DEFAULT_DATA_DIR;
 }
 
-uint64_t take_count(Args& args, const std::string& name, uint64_t fallback, uint64_t min, uint64_t max) {
-  const auto text = args.take_value(name);
-  if (!text) return fallback;
-  size_t used = 0;
-  uint64_t value = 0;
-  try {
-    value = std::stoull(*text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (text->empty() || (*text)[0] == '-' || used != text->size() || value < min || value > max)
-    throw Error("option " + name + ": '" + *text + "' is not an integer in [" + std::to_string(min) + ", " +
-                std::to_string(max) + "]");
-  return value;
-}
-
 struct Row {
   Scheme scheme;
   Stats random, clips;
@@ -285,9 +269,9 @@ void print_table(const std::vector<Row>& rows, const ClipSet& clips, size_t rand
 
 int run_quant_study(Args& args) {
   const bool json = args.take_flag("--json");
-  const uint64_t count = take_count(args, "--count", 1'000'000, 1, kMaxCount);
-  const uint64_t seed = take_count(args, "--seed", 1, 0, ~uint64_t(0));
-  const uint64_t clip_stride = take_count(args, "--clip-stride", 1, 1, kMaxCount);
+  const uint64_t count = args.take_whole("--count", 1, kMaxCount).value_or(1'000'000);
+  const uint64_t seed = args.take_whole("--seed", 0, ~uint64_t(0)).value_or(1);
+  const uint64_t clip_stride = args.take_whole("--clip-stride", 1, kMaxCount).value_or(1);
   const std::filesystem::path data_dir = data_dir_from(args);
   args.finish();
 

@@ -2,6 +2,7 @@
 // itself here, so main.cpp does not need to know them.
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 #include <string>
@@ -16,6 +17,9 @@ class Args {
   bool take_flag(const std::string& name);                         // "--json"
   std::optional<std::string> take_value(const std::string& name);  // "--error 0.01" or "--error=0.01"
   double take_double(const std::string& name, double fallback);
+  // "--count 3": a whole number in [min, max] (throws naming the option otherwise), or
+  // nothing if the option is absent.
+  std::optional<uint64_t> take_whole(const std::string& name, uint64_t min, uint64_t max);
   std::string take_positional(const std::string& what);  // throws if missing
   void finish() const;                                   // throws on anything left
 

@@ -56,6 +56,22 @@ double Args::take_double(const std::string& name, double fallback) {
   return value;
 }
 
+std::optional<uint64_t> Args::take_whole(const std::string& name, uint64_t min, uint64_t max) {
+  const auto text = take_value(name);
+  if (!text) return std::nullopt;
+  size_t used = 0;
+  unsigned long long value = 0;
+  try {
+    value = std::stoull(*text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text->size() || (*text)[0] == '-' || value < min || value > max)
+    throw Error("option " + name + ": '" + *text + "' is not a whole number in [" + std::to_string(min) +
+                ", " + std::to_string(max) + "]");
+  return uint64_t(value);
+}
+
 std::string Args::take_positional(const std::string& what) {
   for (auto it = words_.begin(); it != words_.end(); ++it) {
     if (it->size() > 1 && (*it)[0] == '-') continue;

@@ -29,11 +29,10 @@ class ChainCrossingBatch {
 
   // Sets out `joint`'s animated chained rotation track for `key`: its cursor (in
   // `slot`) stays if it can walk there in fewer steps than `seeks` are apart (or in
-  // one), else it
-  // starts at the nearer of the anchor and the snapshot before `key`. If the cursor
-  // is at `key` already, returns false: the caller writes the segment from it. Else
-  // queues the steps for flush() and returns true. Throws vela::Error if `key` starts
-  // no segment (the cursor stays) or the anchor is corrupt (it is dropped).
+  // one), else it starts at the nearer of the anchor and the snapshot before `key`.
+  // If the cursor is at `key` already, returns false: the caller writes the segment
+  // from it. Else queues the steps for flush() and returns true. Throws vela::Error if
+  // `key` starts no segment (the cursor stays) or the anchor is corrupt (it is dropped).
   bool add(const codec::TrackView& view, std::optional<codec::RotationChainCursor>& slot, uint32_t key,
            size_t joint, const TrackSnapshots& seeks);
   // Takes every queued step, all tracks in lanes together, and writes each track's

@@ -188,8 +188,6 @@ void check_settings(const CompressedClip& clip, const PlaybackTimingSettings& s)
   if (!(s.min_batch_seconds >= 0 && s.min_batch_seconds <= 60) ||
       !(s.warmup_seconds >= 0 && s.warmup_seconds <= 60))
     throw Error(where + "min_batch_seconds and warmup_seconds must be in [0, 60]");
-  if (s.seek_index && &s.seek_index->clip() != &clip)
-    throw Error(where + "the seek index is of another clip");
 }
 
 // Poses per timed batch: enough for min_batch_seconds at the warm-up's speed,
