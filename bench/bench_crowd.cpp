@@ -1,10 +1,15 @@
 // A crowd: 1000 instances of several clips at different times, each advancing
 // at 60 Hz, sampled by sample_batch on 1 and 2 threads. Reports poses per second.
+// For each codec's default decoder, and for velocity_chained again with every
+// instance playing from its clip's SegmentTable (one table per clip, shared).
+#include <map>
+#include <memory>
 #include <random>
 #include <span>
 #include <vector>
 
 #include "bench/bench_common.h"
+#include "vela/segment_table.h"
 
 namespace vela::bench {
 namespace {
@@ -20,14 +25,15 @@ std::vector<size_t> crowd_clips() {
 }
 
 struct Crowd {
-  std::vector<const CompressedClip*> clip_of;  // per instance
+  std::vector<const CompressedClip*> clip_of;                             // per instance
+  std::map<const CompressedClip*, std::unique_ptr<SegmentTable>> tables;  // with_tables: one per clip
   std::vector<Context> contexts;
   std::vector<std::vector<Transformf>> poses;
   std::vector<Instance> instances;
   size_t joints_total = 0;
 };
 
-Crowd make_crowd(Codec codec, Variant variant, Isa isa) {
+Crowd make_crowd(Codec codec, Variant variant, Isa isa, bool with_tables) {
   Crowd crowd;
   const std::vector<size_t> sources = crowd_clips();
   std::mt19937 rng(3);
@@ -36,7 +42,9 @@ Crowd make_crowd(Codec codec, Variant variant, Isa isa) {
   for (size_t i = 0; i < kInstances; ++i) {
     const CompressedClip& clip = compressed(sources[i % sources.size()], codec).clip;
     crowd.clip_of.push_back(&clip);
-    crowd.contexts.emplace_back(clip, variant, isa);
+    std::unique_ptr<SegmentTable>& table = crowd.tables[&clip];
+    if (with_tables && !table) table = std::make_unique<SegmentTable>(clip);
+    crowd.contexts.push_back(table ? Context(*table, variant, isa) : Context(clip, variant, isa));
     crowd.poses.emplace_back(clip.num_joints());
     crowd.joints_total += clip.num_joints();
   }
@@ -50,7 +58,7 @@ Crowd make_crowd(Codec codec, Variant variant, Isa isa) {
 void run_crowd(benchmark::State& state, const BenchInfo& info) {
   Crowd crowd;
   try {
-    crowd = make_crowd(info.codec, info.variant, info.isa);
+    crowd = make_crowd(info.codec, info.variant, info.isa, info.mode == "sequential_table");
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     for (auto _ : state) {
@@ -82,18 +90,21 @@ void register_crowd_benchmarks() {
   std::string clip_names;
   for (const size_t i : crowd_clips()) clip_names += (clip_names.empty() ? "" : "+") + clips()[i].name;
   const Isa best = supported_isas().back();
-  for (const Codec codec : all_codecs())
+  const auto add = [&](Codec codec, const char* mode, const std::string& suffix) {
     for (const unsigned threads : {1u, 2u}) {
-      const BenchInfo info{"crowd", "sequential", 0, codec, default_variant(codec), best, threads};
+      const BenchInfo info{"crowd", mode, 0, codec, default_variant(codec), best, threads};
       const std::string name = "crowd/" + std::to_string(kInstances) + "x" + clip_names + "/" +
-                               codec_name(codec) + "/" + variant_name(info.variant) + "/" + isa_name(best) +
-                               "/threads:" + std::to_string(threads);
+                               codec_name(codec) + suffix + "/" + variant_name(info.variant) + "/" +
+                               isa_name(best) + "/threads:" + std::to_string(threads);
       registry()[name] = info;
       benchmark::RegisterBenchmark(name.c_str(), [info](benchmark::State& state) { run_crowd(state, info); })
           ->UseRealTime()
           ->MeasureProcessCPUTime()
           ->Unit(benchmark::kMicrosecond);
     }
+  };
+  for (const Codec codec : all_codecs()) add(codec, "sequential", "");
+  add(Codec::velocity_chained, "sequential_table", "+table");
 }
 
 }  // namespace vela::bench

@@ -1,7 +1,9 @@
 // Playback of one instance: sequential (60 Hz, looping), no_crossing (the kernels
 // alone), random access and cold, for every clip × codec × variant × ISA; random and
 // cold again with a SeekIndex (random_indexed, cold_indexed) for velocity_chained's
-// default decoder. One iteration is one whole local pose (rotation, translation and
+// default decoder, and sequential, random and cold from a SegmentTable
+// (sequential_table, random_table, cold_table) for each codec's default decoder.
+// One iteration is one whole local pose (rotation, translation and
 // scale of every joint) written.
 #include <algorithm>
 #include <cmath>
@@ -14,12 +16,22 @@
 #include "bench/bench_common.h"
 #include "vela/error.h"
 #include "vela/seek_index.h"
+#include "vela/segment_table.h"
 
 namespace vela::bench {
 namespace {
 
 constexpr double kPlaybackRate = 60.0;
 constexpr size_t kRandomTimes = 4096;  // a power of two: the index wraps by mask
+
+// What a benchmark's contexts are given: a SeekIndex, a SegmentTable, or neither.
+struct Aids {
+  const SeekIndex* index = nullptr;
+  const SegmentTable* table = nullptr;
+  Context context(const CompressedClip& clip, Variant variant, Isa isa) const {
+    return table ? Context(*table, variant, isa) : Context(clip, variant, isa, index);
+  }
+};
 
 std::vector<double> random_times(double duration, uint32_t seed) {
   std::mt19937 rng(seed);
@@ -47,8 +59,9 @@ struct SoaPool {
   PoseSoA pose;
 };
 
-void run_sequential(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa, bool soa) {
-  Context context(clip, variant, isa);
+void run_sequential(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa, bool soa,
+                    const Aids& aids) {
+  Context context = aids.context(clip, variant, isa);
   std::vector<Transformf> out(clip.num_joints());
   SoaPool pool(clip.num_joints());
   const double duration = clip.duration();
@@ -88,9 +101,17 @@ const SeekIndex& seek_index_of(const CompressedClip& clip) {
   return *index;
 }
 
+// The clip's SegmentTable, built once.
+const SegmentTable& segment_table_of(const CompressedClip& clip) {
+  static std::map<const CompressedClip*, std::unique_ptr<SegmentTable>> tables;
+  std::unique_ptr<SegmentTable>& table = tables[&clip];
+  if (!table) table = std::make_unique<SegmentTable>(clip);
+  return *table;
+}
+
 void run_random(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa,
-                const SeekIndex* index) {
-  Context context(clip, variant, isa, index);
+                const Aids& aids) {
+  Context context = aids.context(clip, variant, isa);
   std::vector<Transformf> out(clip.num_joints());
   const std::vector<double> times = random_times(clip.duration(), 7);
   size_t next = 0;
@@ -104,7 +125,7 @@ void run_random(benchmark::State& state, const CompressedClip& clip, Variant var
 // paused (pausing costs a few hundred ns, amortized over the pool), so the time
 // is the first sample of a new context: every joint's segment searched and refreshed.
 void run_cold(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa,
-              const SeekIndex* index) {
+              const Aids& aids) {
   const size_t pool_size = std::clamp<size_t>(16384 / clip.num_joints(), 8, 128);
   std::vector<Context> pool;
   pool.reserve(pool_size);
@@ -115,7 +136,7 @@ void run_cold(benchmark::State& state, const CompressedClip& clip, Variant varia
     if (used == pool_size) {
       state.PauseTiming();
       pool.clear();
-      for (size_t i = 0; i < pool_size; ++i) pool.emplace_back(clip, variant, isa, index);
+      for (size_t i = 0; i < pool_size; ++i) pool.push_back(aids.context(clip, variant, isa));
       used = 0;
       state.ResumeTiming();
     }
@@ -134,13 +155,21 @@ void run_playback(benchmark::State& state, const BenchInfo& info) {
     }
     return;
   }
-  if (info.mode == "sequential") run_sequential(state, *clip, info.variant, info.isa, false);
-  if (info.mode == "sequential_soa") run_sequential(state, *clip, info.variant, info.isa, true);
-  if (info.mode == "no_crossing") run_no_crossing(state, *clip, info.variant, info.isa);
-  if (info.mode == "random") run_random(state, *clip, info.variant, info.isa, nullptr);
-  if (info.mode == "cold") run_cold(state, *clip, info.variant, info.isa, nullptr);
-  if (info.mode == "random_indexed") run_random(state, *clip, info.variant, info.isa, &seek_index_of(*clip));
-  if (info.mode == "cold_indexed") run_cold(state, *clip, info.variant, info.isa, &seek_index_of(*clip));
+  const Variant v = info.variant;
+  const Isa isa = info.isa;
+  const Aids none, indexed{&seek_index_of(*clip), nullptr};
+  Aids tabled;
+  if (info.mode.find("_table") != std::string::npos) tabled.table = &segment_table_of(*clip);
+  if (info.mode == "sequential") run_sequential(state, *clip, v, isa, false, none);
+  if (info.mode == "sequential_soa") run_sequential(state, *clip, v, isa, true, none);
+  if (info.mode == "sequential_table") run_sequential(state, *clip, v, isa, false, tabled);
+  if (info.mode == "no_crossing") run_no_crossing(state, *clip, v, isa);
+  if (info.mode == "random") run_random(state, *clip, v, isa, none);
+  if (info.mode == "cold") run_cold(state, *clip, v, isa, none);
+  if (info.mode == "random_indexed") run_random(state, *clip, v, isa, indexed);
+  if (info.mode == "cold_indexed") run_cold(state, *clip, v, isa, indexed);
+  if (info.mode == "random_table") run_random(state, *clip, v, isa, tabled);
+  if (info.mode == "cold_table") run_cold(state, *clip, v, isa, tabled);
   set_pose_counters(state, 1.0, clip->num_joints());
 }
 
@@ -164,11 +193,13 @@ void register_playback_benchmarks() {
             info.mode = mode;
             register_one(info);
           }
-          // SoA output (no transpose to transforms) for each codec's default decoder.
-          if (variant == default_variant(codec)) {
-            info.mode = "sequential_soa";
-            register_one(info);
-          }
+          // SoA output (no transpose to transforms) and playing from a SegmentTable,
+          // for each codec's default decoder.
+          if (variant == default_variant(codec))
+            for (const char* mode : {"sequential_soa", "sequential_table", "random_table", "cold_table"}) {
+              info.mode = mode;
+              register_one(info);
+            }
           if (variant == default_variant(codec) && codec == Codec::velocity_chained)
             for (const char* mode : {"random_indexed", "cold_indexed"}) {
               info.mode = mode;

@@ -93,11 +93,12 @@ class Summary {
     std::fprintf(out_,
                  "Cells: time, then `×a` = speed-up against the scalar straightforward decoder (same clip, "
                  "mode and run; velocity_chained data for the expmap and keyframe codecs' rows when the "
-                 "codec has no straightforward decoder; for the *_indexed modes, the same mode without the "
-                 "SeekIndex), `×b` = speed-up of this ISA against scalar for the same decoder.\n");
+                 "codec has no straightforward decoder; for the *_indexed and *_table modes, the same mode "
+                 "without the SeekIndex or SegmentTable), `×b` = speed-up of this ISA against scalar for the "
+                 "same decoder.\n");
     for (size_t clip = 0; clip < clips().size(); ++clip)
-      for (const char* mode : {"sequential", "sequential_soa", "no_crossing", "random", "random_indexed",
-                               "cold", "cold_indexed"})
+      for (const char* mode : {"sequential", "sequential_soa", "sequential_table", "no_crossing", "random",
+                               "random_indexed", "random_table", "cold", "cold_indexed", "cold_table"})
         print_playback(clip, mode);
     print_goals();
     print_others("crowd", "Crowd (1000 instances, 60 Hz each)");
@@ -112,9 +113,11 @@ class Summary {
   }
 
   // The scalar straightforward decoder of the same codec, else of velocity_chained, else
-  // velocity; for the *_indexed modes, without the index (what the index gains).
+  // velocity; for the *_indexed and *_table modes, without the index or table (what
+  // they gain).
   const Measured* baseline(size_t clip, const std::string& mode, Codec codec) const {
-    const std::string plain = mode.substr(0, mode.find("_indexed"));
+    std::string plain = mode.substr(0, mode.find("_indexed"));
+    plain = plain.substr(0, plain.find("_table"));
     for (const Codec c : {codec, Codec::velocity_chained, Codec::velocity})
       if (const Measured* m = find(clip, plain, c, Variant::straightforward, Isa::scalar)) return m;
     return nullptr;
@@ -197,6 +200,12 @@ class Summary {
       const std::string rnd_i = name + ": random access, velocity_chained with a SeekIndex";
       if (const Measured* m = best(clip, "random_indexed", supported_isas().back()))
         print_goal(rnd_i.c_str(), m, m->ns_per_pose, "ns/pose", 300.0);
+      const std::string seq_t = name + ": AVX-512 sequential from a SegmentTable";
+      if (const Measured* m = best(clip, "sequential_table", Isa::avx512))
+        print_goal(seq_t.c_str(), m, m->ns_per_joint, "ns/joint", 1.0);
+      const std::string rnd_t = name + ": random access from a SegmentTable";
+      if (const Measured* m = best(clip, "random_table", supported_isas().back()))
+        print_goal(rnd_t.c_str(), m, m->ns_per_pose, "ns/pose", 300.0);
       print_slowest_simd_ratio(clip);
     }
   }
@@ -240,7 +249,8 @@ class Summary {
       }
       const auto c = [&](const char* key) { return m.counters.count(key) ? m.counters.at(key) : 0.0; };
       if (kind == "crowd")
-        std::fprintf(out_, "| %s / %s / %s | %u | %.3g | %s |\n", codec_name(m.info.codec),
+        std::fprintf(out_, "| %s%s / %s / %s | %u | %.3g | %s |\n", codec_name(m.info.codec),
+                     m.info.mode == "sequential_table" ? " from a SegmentTable" : "",
                      variant_name(m.info.variant), isa_name(m.info.isa), m.info.threads, c("poses_per_s"),
                      fixed(m.ns_per_pose).c_str());
       else if (kind == "local_to_object")

@@ -3,7 +3,8 @@
 //
 // Contract: deserialize_vela either throws vela::Error or returns a clip that
 // serializes again, loads back equal field by field, and samples (reference and
-// run-time paths, the latter with a SeekIndex too, to the same bits) without any
+// run-time paths, the latter with a SeekIndex and from a SegmentTable too, to the
+// same bits) without any
 // error: a clip the loader accepts is a good clip.
 // Each input is tried twice: as is (almost always stopped by the checksum) and
 // with its declared size and checksum made right (a hostile file), so that
@@ -19,6 +20,7 @@
 #include "vela/error.h"
 #include "vela/runtime.h"
 #include "vela/seek_index.h"
+#include "vela/segment_table.h"
 #include "vela/vela_file.h"
 
 namespace vela::fuzz {
@@ -64,13 +66,19 @@ inline std::string check_vela_bytes(std::span<const uint8_t> bytes) {
     Context context(clip, clip.variant, Isa::scalar);
     const SeekIndex index(clip, 3);  // walks every chained key: must succeed on an accepted clip
     Context indexed(clip, clip.variant, Isa::scalar, &index);
-    std::vector<Transformf> indexed_pose(clip.num_joints());
+    const SegmentTable table(clip);  // decodes every key: must succeed on an accepted clip
+    Context tabled(table, clip.variant, Isa::scalar);
+    std::vector<Transformf> indexed_pose(clip.num_joints()), tabled_pose(clip.num_joints());
     for (const double fraction : {-0.1, 0.0, 0.37, 0.5, 1.0, 1.2, 0.2}) {
       sample_reference(clip, clip.duration() * fraction, reference);
       sample(context, clip.duration() * fraction, pose);
       sample(indexed, clip.duration() * fraction, indexed_pose);
+      sample(tabled, clip.duration() * fraction, tabled_pose);
       if (std::memcmp(pose.data(), indexed_pose.data(), pose.size() * sizeof(Transformf)) != 0)
         return "a context with a seek index samples other bits at " + std::to_string(fraction) +
+               " of the clip";
+      if (std::memcmp(pose.data(), tabled_pose.data(), pose.size() * sizeof(Transformf)) != 0)
+        return "a context playing from a segment table samples other bits at " + std::to_string(fraction) +
                " of the clip";
     }
   } catch (const Error& e) {

@@ -11,7 +11,8 @@
 
 namespace vela {
 
-class SeekIndex;  // vela/seek_index.h
+class SeekIndex;     // vela/seek_index.h
+class SegmentTable;  // vela/segment_table.h
 
 enum class PlaybackMode : uint8_t {
   sequential = 0,  // 60 Hz (playback_rate) forward, looping; one persistent context (the game case)
@@ -47,6 +48,8 @@ struct PlaybackTimingSettings {
   uint32_t seed = 1;             // random mode: times are reproducible
   TimingClock clock = TimingClock::thread_cpu;
   const SeekIndex* seek_index = nullptr;  // of this clip, given to every context (null: none)
+  // Of this clip: every context plays from it (null: none). Not with a seek_index.
+  const SegmentTable* segment_table = nullptr;
 };
 
 struct PlaybackTiming {
@@ -67,13 +70,15 @@ struct PlaybackTiming {
   double spread = 0;
   TimingClock clock = TimingClock::thread_cpu;
   uint32_t seek_index_keys = 0;  // the contexts' SeekIndex spacing (0: none)
+  bool segment_table = false;    // the contexts played from a SegmentTable
   // What a timed call includes beyond sampling (cold mode: the contexts are built
   // outside the timed region, in pools, so only the first-sample refresh is timed).
   std::string note;
 };
 
 // Throws vela::Error if the variant cannot play the clip's codec, the ISA is not
-// supported here, the clip has no joints, or a setting is out of range.
+// supported here, the clip has no joints, a setting is out of range, or the seek
+// index or segment table is of another clip object (or both are given).
 PlaybackTiming time_playback(const CompressedClip& clip, const PlaybackTimingSettings& settings);
 
 }  // namespace vela

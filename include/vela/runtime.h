@@ -12,7 +12,8 @@
 
 namespace vela {
 
-class SeekIndex;  // vela/seek_index.h
+class SeekIndex;     // vela/seek_index.h
+class SegmentTable;  // vela/segment_table.h
 
 enum class Isa : uint8_t { scalar = 0, sse2 = 1, sse41 = 2, avx2 = 3, avx512 = 4 };
 
@@ -50,6 +51,10 @@ class Context {
   // Throws vela::Error if the index was built for another clip object.
   explicit Context(const CompressedClip& clip);
   Context(const CompressedClip& clip, Variant variant, Isa isa, const SeekIndex* seek_index = nullptr);
+  // Playing table.clip() from a SegmentTable of it (vela/segment_table.h; it must
+  // outlive the context): a key crossing copies a row instead of decoding the key,
+  // with the same poses, bit for bit.
+  Context(const SegmentTable& table, Variant variant, Isa isa);
   ~Context();
   Context(Context&&) noexcept;
   Context& operator=(Context&&) noexcept;

@@ -1,7 +1,7 @@
 // `vela bench FILE.vela [--isa all|X] [--variant all|V] [--mode all|M] [--repetitions N] [--poses N]
-// [--layout transforms|soa] [--seek-index K] [--wall] [--json]`: a quick, honest playback measurement on the
-// user's own clip (see vela/playback_timing.h): warm-up, repeated batches, the median and the spread of ns
-// per pose and per joint.
+// [--layout transforms|soa] [--seek-index K | --segment-table] [--wall] [--json]`: a quick, honest playback
+// measurement on the user's own clip (see vela/playback_timing.h): warm-up, repeated batches, the median and
+// the spread of ns per pose and per joint.
 //
 // Defaults: the instruction set vela would dispatch to ($VELA_ISA or the widest) and
 // the decoder the clip was compressed for; `all` measures every supported one.
@@ -9,7 +9,9 @@
 // time with --wall. `--poses N` times exactly one batch of N poses after a one-pose
 // (cold: one pool) warm-up, for instruction counting under valgrind --tool=callgrind
 // (see tools/callgrind_pose.sh; timings there mean nothing). `--seek-index K` gives
-// every context a SeekIndex of the clip, kept every K keys (vela/seek_index.h).
+// every context a SeekIndex of the clip, kept every K keys (vela/seek_index.h);
+// `--segment-table` plays every context from a SegmentTable of the clip
+// (vela/segment_table.h).
 #include <cstdio>
 #include <optional>
 #include <string>
@@ -21,6 +23,7 @@
 #include "vela/playback_timing.h"
 #include "vela/runtime.h"
 #include "vela/seek_index.h"
+#include "vela/segment_table.h"
 #include "vela/vela_file.h"
 
 namespace vela::cli {
@@ -87,13 +90,15 @@ std::string result_json(const PlaybackTiming& t) {
       .add("warmup_poses", double(t.warmup_poses))
       .add("clock", t.clock == TimingClock::wall ? "wall" : "thread_cpu")
       .add("layout", t.layout == PoseLayout::soa ? "soa" : "transforms")
-      .add("seek_index_keys", double(t.seek_index_keys));
+      .add("seek_index_keys", double(t.seek_index_keys))
+      .add_bool("segment_table", t.segment_table);
   if (!t.note.empty()) o.add("note", t.note);
   return o.str();
 }
 
 void print_table(const std::string& path, const CompressedClip& clip, const SeekIndex* index,
-                 const std::vector<PlaybackTiming>& results, const std::vector<std::string>& skipped) {
+                 const SegmentTable* table, const std::vector<PlaybackTiming>& results,
+                 const std::vector<std::string>& skipped) {
   const bool wall = !results.empty() && results.front().clock == TimingClock::wall;
   std::printf("%s: clip '%s', %zu joints, codec %s, %.6g s at %g Hz; median of %u batches, %s time\n",
               path.c_str(), clip.name.c_str(), clip.num_joints(), codec_name(clip.codec), clip.duration(),
@@ -102,6 +107,9 @@ void print_table(const std::string& path, const CompressedClip& clip, const Seek
   if (index)
     std::printf("seek index: every %u keys, %zu snapshots, %zu bytes\n", index->every_keys(),
                 index->snapshots(), index->bytes());
+  if (table)
+    std::printf("segment table: %zu segments, %zu bytes (the compressed clip: %zu payload bytes)\n",
+                table->segments(), table->bytes(), clip.payload.size());
   std::printf("%-7s %-16s %-11s %12s %12s %8s\n", "isa", "variant", "mode", "ns/pose", "ns/joint", "IQR");
   for (const PlaybackTiming& t : results)
     std::printf("%-7s %-16s %-11s %12.1f %12.3f %7.1f%%\n", isa_name(t.isa), variant_name(t.variant),
@@ -126,6 +134,8 @@ int run_bench(Args& args) {
   const std::optional<uint32_t> poses = whole_number(args, "--poses", 1000000000);
   const uint32_t repetitions = whole_number(args, "--repetitions", 100000).value_or(11);
   const std::optional<uint32_t> seek_keys = whole_number(args, "--seek-index", 1000000);
+  const bool with_table = args.take_flag("--segment-table");
+  if (seek_keys && with_table) throw Error("options --seek-index and --segment-table: give one, not both");
   const std::string path = args.take_positional("FILE.vela");
   args.finish();
 
@@ -136,12 +146,15 @@ int run_bench(Args& args) {
   const std::vector<PlaybackMode> modes = chosen_modes(mode_text);
   std::optional<SeekIndex> index;
   if (seek_keys) index.emplace(clip, *seek_keys);
+  std::optional<SegmentTable> table;
+  if (with_table) table.emplace(clip);
 
   PlaybackTimingSettings settings;
   settings.repetitions = repetitions;
   settings.clock = wall ? TimingClock::wall : TimingClock::thread_cpu;
   settings.layout = layout == "soa" ? PoseLayout::soa : PoseLayout::transforms;
   settings.seek_index = index ? &*index : nullptr;
+  settings.segment_table = table ? &*table : nullptr;
   if (poses) {  // exactly one batch of `poses`, for instruction counting
     settings.repetitions = 1;
     settings.min_batch_poses = *poses;
@@ -159,7 +172,7 @@ int run_bench(Args& args) {
       }
 
   if (!json) {
-    print_table(path, clip, settings.seek_index, results, skipped);
+    print_table(path, clip, settings.seek_index, settings.segment_table, results, skipped);
     return 0;
   }
   std::string list;
@@ -176,17 +189,18 @@ int run_bench(Args& args) {
       .raw("unsupported_isas", "[" + skipped_list + "]")
       .add("seek_index_keys", index ? double(index->every_keys()) : 0.0)
       .add("seek_index_bytes", index ? double(index->bytes()) : 0.0)
+      .add("segment_table_bytes", table ? double(table->bytes()) : 0.0)
       .raw("results", "[" + list + "]");
   std::printf("%s\n", o.str().c_str());
   return 0;
 }
 
-const Register kBench(
-    "bench",
-    "bench FILE.vela [--isa all|ISA] [--variant all|V] [--mode all|sequential|random|cold] "
-    "[--layout transforms|soa] [--repetitions N] [--poses N] [--seek-index K] [--wall] [--json]   "
-    "playback speed: median and spread",
-    run_bench);
+const Register kBench("bench",
+                      "bench FILE.vela [--isa all|ISA] [--variant all|V] [--mode all|sequential|random|cold] "
+                      "[--layout transforms|soa] [--repetitions N] [--poses N] [--seek-index K | "
+                      "--segment-table] [--wall] [--json]   "
+                      "playback speed: median and spread",
+                      run_bench);
 
 }  // namespace
 }  // namespace vela::cli

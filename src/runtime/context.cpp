@@ -7,11 +7,12 @@
 #include <utility>
 #include <vector>
 
-#include "codec/chain_math.h"
 #include "runtime/chain_crossings.h"
 #include "runtime/context_state.h"
 #include "runtime/frame_position.h"
+#include "runtime/lane_writers.h"
 #include "runtime/segment_fetch.h"
+#include "runtime/segment_table_rows.h"
 #include "simd/dispatch.h"
 #include "vela/error.h"
 
@@ -45,65 +46,6 @@ bool animated_channel(const std::vector<TrackHeader>& tracks) {
   for (const TrackHeader& t : tracks)
     if (t.kind == TrackKind::animated) return true;
   return false;
-}
-
-// Velocity codecs: e = q ⊗ (axis, 0), 90° from q in 4D, in double before rounding.
-// (Chained crossings compute the same in lanes: simd/chain_crossings_impl.h.)
-void write_velocity(RotationStore& r, size_t j, const Quatd& q, const Vec3d& axis, double speed) {
-  const Quatd e = q * Quatd(axis.x, axis.y, axis.z, 0.0);
-  for (int c = 0; c < 4; ++c) {
-    r.a[c][j] = float(q[c]);
-    r.b[c][j] = float(e[c]);
-  }
-  for (int c = 0; c < 3; ++c) r.c[c][j] = float(axis[c]);
-  r.rate[j] = float(speed * 0.5);
-}
-
-void write_rotation(Context::State& s, size_t j, const RotationSegment& seg) {
-  RotationStore& r = s.rotation;
-  const Codec codec = s.clip->codec;
-  r.frame0[j] = stream_frame(seg.frame0);
-  r.frame1[j] = stream_frame(seg.frame1);
-  if (codec == Codec::expmap) {
-    for (int c = 0; c < 3; ++c) {
-      r.c[c][j] = float(seg.v0[c]);
-      r.d[c][j] = float(seg.delta[c]);
-    }
-    return;
-  }
-  const Quatd& q = seg.q;
-  if (codec == Codec::keyframe) {
-    const Quatd q1 = seg.frame1 == kForever ? q : seg.q1;
-    for (int c = 0; c < 4; ++c) {
-      r.a[c][j] = float(q[c]);
-      r.b[c][j] = float(q1[c]);
-    }
-    r.rate[j] =
-        seg.frame1 == kForever || seg.frame1 <= seg.frame0 ? 0.0f : float(1.0 / (seg.frame1 - seg.frame0));
-    return;
-  }
-  write_velocity(r, j, q, seg.axis, seg.speed);
-}
-
-// A velocity_chained key straight from its cursor, as velocity_segment would build it.
-void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& view,
-                            const codec::RotationChainCursor& c) {
-  const uint32_t frame0 = view.frames[c.key], frame1 = view.frames[c.key + 1];
-  r.frame0[j] = stream_frame(frame0);
-  r.frame1[j] = stream_frame(frame1);
-  Vec3d axis;
-  double angle = 0;
-  c.axis_angle(axis, angle);
-  write_velocity(r, j, c.pose, axis, codec::segment_speed(angle, frame0, frame1));
-}
-
-void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
-  v.frame0[j] = stream_frame(seg.frame0);
-  v.frame1[j] = stream_frame(seg.frame1);
-  for (int c = 0; c < 3; ++c) {
-    v.value[c][j] = float(seg.value[c]);
-    v.velocity[c][j] = float(seg.velocity[c]);
-  }
 }
 
 // Calls load(j) for every real joint whose lane in (frame0, frame1) is stale, unless
@@ -141,6 +83,56 @@ void give_cursor_slots(const std::vector<codec::TrackView>& views, std::vector<C
     caches[j].chain = chained_animated(views[j]) ? &slots[next++] : nullptr;
 }
 
+// Copies the table's row of joint j's segment holding `frame` into its lanes (`lanes`:
+// the stream of each slot). The widths the codecs' rows have are unrolled: a key
+// crossing is this copy.
+template <size_t kWidth>
+inline void copy_values(uint32_t* const* lanes, size_t j, const uint32_t* row) {
+  for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
+}
+inline void copy_row(const TableChannel& channel, const std::vector<uint32_t*>& lanes, size_t j,
+                     uint32_t frame) {
+  const uint32_t* row = channel.row(j, frame);
+  switch (lanes.size()) {
+    case 14:  // velocity codecs' rotations
+      return copy_values<14>(lanes.data(), j, row);
+    case 11:  // keyframe's
+      return copy_values<11>(lanes.data(), j, row);
+    case 8:  // expmap's rotations, translations, scales
+      return copy_values<8>(lanes.data(), j, row);
+    default:
+      for (size_t k = 0; k < lanes.size(); ++k) lanes[k][j] = row[k];
+  }
+}
+
+// The streams of a channel's rows' slots.
+std::vector<uint32_t*> slot_streams(const TableChannel& channel, const std::vector<uint32_t*>& streams) {
+  std::vector<uint32_t*> out;
+  for (uint8_t s : channel.slots) out.push_back(streams.at(s));
+  return out;
+}
+std::vector<uint32_t*> streams_of(const RotationStore& r) {
+  std::vector<uint32_t*> out;
+  const auto add = [&](void* p) { out.push_back(static_cast<uint32_t*>(p)); };
+  for (float* p : r.a) add(p);
+  for (float* p : r.b) add(p);
+  for (float* p : r.c) add(p);
+  for (float* p : r.d) add(p);
+  add(r.rate);
+  add(r.frame0);
+  add(r.frame1);
+  return out;
+}
+std::vector<uint32_t*> streams_of(const VectorStore& v) {
+  std::vector<uint32_t*> out;
+  const auto add = [&](void* p) { out.push_back(static_cast<uint32_t*>(p)); };
+  for (float* p : v.value) add(p);
+  for (float* p : v.velocity) add(p);
+  add(v.frame0);
+  add(v.frame1);
+  return out;
+}
+
 }  // namespace
 }  // namespace runtime
 
@@ -169,9 +161,25 @@ void Context::State::invalidate() {
   fresh_rotation = fresh_translation = fresh_scale = FreshFrames{};
 }
 
+void Context::State::prepare_from_table(uint32_t frame) {
+  const auto nothing = [] {};
+  const auto refresh = [&](FreshFrames& fresh, const int32_t* frame0, const int32_t* frame1,
+                           const TableChannel& channel, const std::vector<uint32_t*>& lanes) {
+    refresh_channel(
+        *this, fresh, frame0, frame1, int32_t(frame), [&](size_t j) { copy_row(channel, lanes, j, frame); },
+        nothing);
+  };
+  refresh(fresh_rotation, rotation.frame0, rotation.frame1, table->rotation, rotation_slots);
+  refresh(fresh_translation, translation.frame0, translation.frame1, table->translation, translation_slots);
+  refresh(fresh_scale, scale.frame0, scale.frame1, table->scale, scale_slots);
+}
+
 void Context::State::prepare(double time) {
   const FramePosition pos = frame_position(*clip, time);
   const int32_t frame = int32_t(pos.frame);
+  args.frame = frame;
+  args.frac = float(pos.frac);
+  if (table) return prepare_from_table(pos.frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
   const auto flush_crossings = [&] { crossings->flush(*kernels, rotation); };
   const auto refresh_rotation = [&](size_t j) {
@@ -186,7 +194,7 @@ void Context::State::prepare(double time) {
       return;
     }
     fetch_rotation(view, bind[j].rotation, pos.frame, cache);
-    write_rotation(*this, j, cache.segment);
+    write_rotation(rotation, clip->codec, j, cache.segment);
   };
   const auto nothing = [] {};
   refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, refresh_rotation,
@@ -207,8 +215,6 @@ void Context::State::prepare(double time) {
         write_vector(scale, j, cache.segment);
       },
       nothing);
-  args.frame = frame;
-  args.frac = float(pos.frac);
 }
 
 Context::Context(const CompressedClip& clip) : Context(clip, clip.variant, default_isa()) {}
@@ -295,6 +301,14 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa, const See
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
   s.invalidate();
+}
+
+Context::Context(const SegmentTable& table, Variant variant, Isa isa) : Context(table.clip(), variant, isa) {
+  State& s = *state_;
+  s.table = &table.rows();
+  s.rotation_slots = slot_streams(s.table->rotation, streams_of(s.rotation));
+  s.translation_slots = slot_streams(s.table->translation, streams_of(s.translation));
+  s.scale_slots = slot_streams(s.table->scale, streams_of(s.scale));
 }
 
 Context::~Context() = default;

@@ -13,6 +13,7 @@
 #include "simd/kernels.h"
 #include "vela/runtime.h"
 #include "vela/segment.h"
+#include "vela/segment_table.h"
 
 namespace vela {
 
@@ -81,11 +82,17 @@ struct Context::State {
   std::vector<runtime::VectorCache> translation_caches, scale_caches;
   std::vector<std::optional<codec::RotationChainCursor>> rotation_chains;
   std::vector<std::optional<codec::VectorChainCursor>> translation_chains, scale_chains;
+  // With a SegmentTable: its rows, and each channel's streams in the order its rows'
+  // slots name them.
+  const SegmentTable::Rows* table = nullptr;
+  std::vector<uint32_t*> rotation_slots, translation_slots, scale_slots;
   std::vector<uint32_t> stale_lanes;                       // scratch of find_stale
   std::unique_ptr<runtime::ChainCrossingBatch> crossings;  // the chained tracks' queued steps
 
   // Refreshes every stale lane for `frame` and sets args.frame/frac.
   void prepare(double time);
+  // The same, copying the table's rows.
+  void prepare_from_table(uint32_t frame);
   // Marks every joint stale.
   void invalidate();
 

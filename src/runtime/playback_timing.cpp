@@ -12,6 +12,7 @@
 
 #include "vela/error.h"
 #include "vela/seek_index.h"
+#include "vela/segment_table.h"
 
 namespace vela {
 
@@ -100,8 +101,12 @@ class PlaybackRunner {
     std::uniform_real_distribution<double> uniform(0.0, duration_);
     random_times_.resize(kRandomTimes);
     for (double& t : random_times_) t = uniform(rng);
-    if (settings.mode != PlaybackMode::cold)
-      persistent_.emplace_back(clip, settings.variant, settings.isa, settings.seek_index);
+    if (settings.mode != PlaybackMode::cold) persistent_.push_back(make_context());
+  }
+
+  Context make_context() const {
+    if (settings_.segment_table) return Context(*settings_.segment_table, settings_.variant, settings_.isa);
+    return Context(clip_, settings_.variant, settings_.isa, settings_.seek_index);
   }
 
   // Cold mode builds this many contexts between timed stretches.
@@ -151,8 +156,7 @@ class PlaybackRunner {
     while (poses > 0) {
       const size_t n = size_t(std::min<uint64_t>(poses, cold_pool_size()));
       pool.clear();
-      for (size_t i = 0; i < n; ++i)
-        pool.emplace_back(clip_, settings_.variant, settings_.isa, settings_.seek_index);
+      for (size_t i = 0; i < n; ++i) pool.push_back(make_context());
       const double start = watch_.now();
       for (Context& context : pool) buffer_.sample_into(context, next_random_time());
       seconds += watch_.now() - start;
@@ -188,6 +192,10 @@ void check_settings(const CompressedClip& clip, const PlaybackTimingSettings& s)
   if (!(s.min_batch_seconds >= 0 && s.min_batch_seconds <= 60) ||
       !(s.warmup_seconds >= 0 && s.warmup_seconds <= 60))
     throw Error(where + "min_batch_seconds and warmup_seconds must be in [0, 60]");
+  if (s.segment_table && s.seek_index) throw Error(where + "give a seek index or a segment table, not both");
+  if (s.segment_table && &s.segment_table->clip() != &clip)
+    throw Error(where + "the segment table was built for clip '" + s.segment_table->clip().name +
+                "' at another address");
 }
 
 // Poses per timed batch: enough for min_batch_seconds at the warm-up's speed,
@@ -245,6 +253,7 @@ PlaybackTiming time_playback(const CompressedClip& clip, const PlaybackTimingSet
   result.spread = result.ns_per_pose > 0 ? iqr / result.ns_per_pose : 0;
   result.clock = settings.clock;
   result.seek_index_keys = settings.seek_index ? settings.seek_index->every_keys() : 0;
+  result.segment_table = settings.segment_table != nullptr;
   if (settings.mode == PlaybackMode::cold)
     result.note = "fresh contexts built in pools outside the timed region; clip data warm in cache";
   return result;

@@ -1,0 +1,300 @@
+// SegmentTable: contexts that play from one write exactly the bits of contexts that
+// decode (every codec, decoder variant and ISA; forward, backward, jumps, cold;
+// synthetic and real clips, animated scales included), its rows are the segments a
+// refresh would decode, and the errors a caller can provoke.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "codec/track_view.h"
+#include "data_dir.h"
+#include "runtime/context_state.h"
+#include "runtime/segment_fetch.h"
+#include "runtime/segment_table_rows.h"
+#include "runtime_test_clips.h"
+#include "vela/compress.h"
+#include "vela/error.h"
+#include "vela/playback_timing.h"
+#include "vela/readers.h"
+#include "vela/runtime.h"
+#include "vela/seek_index.h"
+#include "vela/segment_table.h"
+#include "vela/synthetic.h"
+
+namespace vela {
+namespace {
+
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
+constexpr Codec kCodecs[] = {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe};
+
+bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
+}
+
+// Every stream of every joint's lanes (constants and frames) holds the same bits: the
+// poses could agree while a lane's frames differ (refreshed on every call, say).
+bool same_lanes(Context& a, Context& b) {
+  const Context::State &x = a.state(), &y = b.state();
+  const auto same = [&](const void* p, const void* q) { return std::memcmp(p, q, x.joints * 4) == 0; };
+  bool all = same(x.rotation.rate, y.rotation.rate) && same(x.rotation.frame0, y.rotation.frame0) &&
+             same(x.rotation.frame1, y.rotation.frame1);
+  for (int c = 0; c < 4; ++c)
+    all = all && same(x.rotation.a[c], y.rotation.a[c]) && same(x.rotation.b[c], y.rotation.b[c]);
+  for (int c = 0; c < 3; ++c)
+    all = all && same(x.rotation.c[c], y.rotation.c[c]) && same(x.rotation.d[c], y.rotation.d[c]);
+  for (const auto& [v, w] : {std::pair{&x.translation, &y.translation}, std::pair{&x.scale, &y.scale}}) {
+    all = all && same(v->frame0, w->frame0) && same(v->frame1, w->frame1);
+    for (int c = 0; c < 3; ++c)
+      all = all && same(v->value[c], w->value[c]) && same(v->velocity[c], w->velocity[c]);
+  }
+  return all;
+}
+
+std::vector<Variant> variants_of(Codec codec) {
+  std::vector<Variant> out;
+  for (int v = 0; v <= int(Variant::nlerp); ++v)
+    if (variant_supports(codec, Variant(v))) out.push_back(Variant(v));
+  return out;
+}
+
+// Forward at 60 Hz over the loop's end, backward, random jumps, and past both ends.
+std::vector<double> access_pattern(const CompressedClip& clip, uint32_t seed) {
+  std::vector<double> times;
+  const double d = clip.duration();
+  for (double t = 0.8 * d; t < 1.2 * d; t += 1.0 / 60) times.push_back(t < d ? t : t - d);
+  for (double t = d; t > 0; t -= 2.7 / clip.sample_rate) times.push_back(t);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> any(0.0, d);
+  for (int i = 0; i < 150; ++i) times.push_back(any(rng));
+  times.insert(times.end(), {-1.0, 0.0, d, d + 5});
+  return times;
+}
+
+// Every supported ISA × `variants`: a context playing from the table and one decoding
+// sample every time of the pattern, and fresh contexts, to the same bits.
+void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<Variant>& variants,
+                                 const std::string& what) {
+  const SegmentTable table(clip);
+  const std::vector<double> times = access_pattern(clip, uint32_t(clip.num_joints()));
+  std::vector<Transformf> with(clip.num_joints()), without(clip.num_joints());
+  for (const Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    for (const Variant variant : variants) {
+      const std::string where = what + " " + isa_name(isa) + " " + variant_name(variant);
+      Context tabled(table, variant, isa);
+      Context plain(clip, variant, isa);
+      ASSERT_EQ(tabled.state().table, &table.rows()) << where;  // (the table in use, not ignored)
+      for (const double t : times) {
+        sample(tabled, t, with);
+        sample(plain, t, without);
+        ASSERT_TRUE(same_bits(with, without)) << where << " t=" << t;
+        ASSERT_TRUE(same_lanes(tabled, plain)) << where << " t=" << t;
+      }
+      for (size_t i = 0; i < times.size(); i += 10) {
+        Context cold(table, variant, isa);
+        Context cold_plain(clip, variant, isa);
+        sample(cold, times[i], with);
+        sample(cold_plain, times[i], without);
+        ASSERT_TRUE(same_bits(with, without)) << where << " cold t=" << times[i];
+      }
+    }
+  }
+}
+
+TEST(SegmentTable, ContextsPlayTheSameBitsWithEveryCodecVariantAndIsa) {
+  for (const Codec codec : kCodecs)
+    expect_same_bits_from_table(testing::compressed_synthetic(codec), variants_of(codec),
+                                std::string("synthetic ") + codec_name(codec));
+  // Long chains (anchors 64 keys apart) and more tracks than a batch of lanes.
+  expect_same_bits_from_table(testing::compressed_synthetic(Codec::velocity_chained, 23, 480),
+                              {default_variant(Codec::velocity_chained)}, "synthetic chained, 480 samples");
+  expect_same_bits_from_table(testing::compressed_synthetic(Codec::velocity_chained, 70),
+                              {default_variant(Codec::velocity_chained)}, "synthetic chained, 70 joints");
+}
+
+TEST(SegmentTable, ContextsPlayTheSameBitsOnRealClips) {
+  VELA_REQUIRE_DATA();
+  for (const char* name : {"13_07", "09_02_with_rising_scale"}) {
+    const std::string path = testing::data_dir() + "/acl/" + name + ".acl.sjson";
+    const RawClip raw = read_clip(path);
+    for (const Codec codec : {Codec::velocity_chained, Codec::velocity}) {
+      CompressSettings settings;
+      settings.codec = codec;
+      settings.variant = default_variant(codec);
+      const CompressedClip clip = compress(raw, settings).clip;
+      expect_same_bits_from_table(clip, {default_variant(codec)}, path + " " + codec_name(codec));
+    }
+  }
+}
+
+// The animated scales of 09_02_with_rising_scale reach the table (the test above
+// would pass trivially on a clip whose scales are all constant).
+TEST(SegmentTable, HoldsAnimatedScaleSegments) {
+  VELA_REQUIRE_DATA();
+  const CompressedClip clip =
+      compress(read_clip(testing::data_dir() + "/acl/09_02_with_rising_scale.acl.sjson"), CompressSettings{})
+          .clip;
+  const SegmentTable table(clip);
+  EXPECT_GT(table.rows().scale.rows(), clip.num_joints());
+}
+
+// Tracks with few keys (a loose tolerance) are searched, not indexed by frame: the
+// same bits, and fewer bytes than a row for each frame.
+TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
+  SyntheticClipSettings synth;
+  synth.joints = 9;
+  synth.samples = 400;
+  synth.sample_rate = 30;
+  CompressSettings settings;
+  settings.codec = Codec::velocity;
+  settings.variant = default_variant(settings.codec);
+  settings.error = 2.0;
+  const CompressedClip clip = compress(make_synthetic_clip(synth), settings).clip;
+  const SegmentTable table(clip);
+  size_t searched = 0;
+  for (const runtime::TableChannel::Track& t : table.rows().rotation.tracks)
+    searched += t.frame_rows == runtime::TableChannel::kSearch ? 1 : 0;
+  ASSERT_GT(searched, 0u);
+  EXPECT_LT(table.rows().rotation.row_at_frame.size(), (clip.num_samples - 1) * clip.num_joints());
+  expect_same_bits_from_table(clip, variants_of(clip.codec), "sparse keys");
+}
+
+// Row counts, and each frame's row is that of the segment a refresh decodes.
+TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
+  for (const Codec codec : kCodecs) {
+    const CompressedClip& clip = testing::compressed_synthetic(codec, 17, 90);
+    const SegmentTable table(clip);
+    const runtime::TrackViews views = runtime::validated_track_views(clip);
+    const SegmentTable::Rows& rows = table.rows();
+    size_t expected = 0;
+    for (const auto& [channel, tracks] :
+         {std::pair{&rows.rotation, &views.rotation}, std::pair{&rows.translation, &views.translation},
+          std::pair{&rows.scale, &views.scale}}) {
+      ASSERT_EQ(channel->tracks.size(), clip.num_joints());
+      for (size_t j = 0; j < clip.num_joints(); ++j) {
+        const codec::TrackView& view = (*tracks)[j];
+        const bool animated = view.header.kind == TrackKind::animated;
+        expected += animated ? view.frames.size() - 1 : 1;
+        for (uint32_t frame = 0; frame + 1 < clip.num_samples; ++frame) {
+          const uint32_t key = animated ? codec::segment_key(view.frames, frame) : 0;
+          ASSERT_EQ(channel->row(j, frame),
+                    channel->values.data() + (channel->tracks[j].first_row + key) * channel->width())
+              << codec_name(codec) << " joint " << j << " frame " << frame;
+        }
+      }
+    }
+    EXPECT_EQ(table.segments(), expected) << codec_name(codec);
+    EXPECT_GT(expected, 3 * clip.num_joints()) << codec_name(codec);  // animated tracks there
+    EXPECT_GE(table.bytes(), expected * rows.translation.width() * 4);
+    EXPECT_EQ(&table.clip(), &clip);
+  }
+}
+
+// One table, many instances on two threads (sample_batch): each as without it.
+TEST(SegmentTable, OneTableServesACrowdOnTwoThreads) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity_chained, 23, 480);
+  const SegmentTable table(clip);
+  constexpr size_t kInstances = 24;
+  std::vector<Context> tabled, plain;
+  std::vector<std::vector<Transformf>> a(kInstances, std::vector<Transformf>(clip.num_joints()));
+  std::vector<std::vector<Transformf>> b = a;
+  for (size_t i = 0; i < kInstances; ++i) {
+    tabled.emplace_back(table, default_variant(clip.codec), best_isa());
+    plain.emplace_back(clip, default_variant(clip.codec), best_isa());
+  }
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> any(0.0, clip.duration());
+  for (int round = 0; round < 20; ++round) {
+    std::vector<Instance> with, without;
+    for (size_t i = 0; i < kInstances; ++i) {
+      const double t = any(rng);
+      with.push_back({&tabled[i], t, a[i]});
+      without.push_back({&plain[i], t, b[i]});
+    }
+    sample_batch(with, 2);
+    sample_batch(without, 1);
+    for (size_t i = 0; i < kInstances; ++i)
+      ASSERT_TRUE(same_bits(a[i], b[i])) << "round " << round << " " << i;
+  }
+}
+
+TEST(SegmentTable, AMovedTableKeepsWorkingAndTheMovedFromOneThrows) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity);
+  SegmentTable first(clip);
+  const size_t segments = first.segments();
+  SegmentTable second(std::move(first));
+  EXPECT_EQ(second.segments(), segments);
+  Context context(second, default_variant(clip.codec), best_isa());
+  Context plain(clip, default_variant(clip.codec), best_isa());
+  std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+  sample(context, 0.37 * clip.duration(), a);
+  sample(plain, 0.37 * clip.duration(), b);
+  EXPECT_TRUE(same_bits(a, b));
+  EXPECT_THROW(first.segments(), Error);  // NOLINT(bugprone-use-after-move): what is tested
+  EXPECT_THROW(Context(first, default_variant(clip.codec), best_isa()), Error);
+}
+
+TEST(SegmentTable, ContextsCheckTheVariantAndTimingChecksTheClip) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::expmap);
+  const SegmentTable table(clip);
+  EXPECT_THROW(Context(table, Variant::slerp180_poly7, Isa::scalar), Error);  // not an expmap decoder
+  const CompressedClip copy = clip;  // the same data at another address: not this clip
+  PlaybackTimingSettings timing;
+  timing.variant = default_variant(copy.codec);
+  timing.segment_table = &table;
+  try {
+    time_playback(copy, timing);
+    ADD_FAILURE() << "a table of another clip object accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("segment table"), std::string::npos) << e.what();
+  }
+  const SeekIndex index(clip);
+  timing.seek_index = &index;
+  try {
+    time_playback(clip, timing);
+    ADD_FAILURE() << "a seek index and a segment table accepted together";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
+  }
+}
+
+// A corrupt track: the table fails to build, naming the clip and the joint; or,
+// where it builds, it plays exactly as decoding does.
+TEST(SegmentTable, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
+  const CompressedClip& good = testing::compressed_synthetic(Codec::velocity_chained, 23, 480);
+  int build_failures = 0, builds = 0;
+  for (size_t bit = good.payload.size() * 2; bit < good.payload.size() * 8 && build_failures < 5; bit += 97) {
+    CompressedClip clip = good;
+    clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
+    std::optional<SegmentTable> table;
+    try {
+      table.emplace(clip);
+    } catch (const Error& e) {
+      ++build_failures;
+      const std::string what = e.what();
+      EXPECT_NE(what.find("segment table of clip '" + clip.name + "', joint "), std::string::npos) << what;
+      continue;
+    }
+    ++builds;
+    Context tabled(*table, default_variant(clip.codec), best_isa());
+    Context plain(clip, default_variant(clip.codec), best_isa());
+    std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+    std::mt19937 rng{uint32_t(bit)};
+    std::uniform_real_distribution<double> any(0.0, clip.duration());
+    for (int i = 0; i < 30; ++i) {
+      const double t = any(rng);
+      sample(tabled, t, a);
+      sample(plain, t, b);  // (every key decoded once already: none throws)
+      ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " t=" << t;
+    }
+  }
+  EXPECT_GT(build_failures, 0);
+  EXPECT_GT(builds, 0);
+}
+
+}  // namespace
+}  // namespace vela
