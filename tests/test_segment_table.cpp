@@ -157,7 +157,7 @@ TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
   const SegmentTable table(clip);
   size_t searched = 0;
   for (const runtime::TableChannel::Track& t : table.rows().rotation.tracks)
-    searched += t.frame_rows == runtime::TableChannel::kSearch ? 1 : 0;
+    searched += t.frame_rows == runtime::TableChannel::kSearch && !t.frames.empty() ? 1 : 0;
   ASSERT_GT(searched, 0u);
   EXPECT_LT(table.rows().rotation.row_at_frame.size(), (clip.num_samples - 1) * clip.num_joints());
   expect_same_bits_from_table(clip, variants_of(clip.codec), "sparse keys");

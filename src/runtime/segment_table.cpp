@@ -111,13 +111,11 @@ void add_vector_track(TableChannel& channel, const codec::TrackView& view, const
 // with sparse keys, that its frames are searched).
 TableChannel::Track track_rows(TableChannel& channel, uint32_t first_row, const codec::TrackView& view,
                                uint32_t samples) {
-  TableChannel::Track t{first_row, TableChannel::kOneRow, view.frames};
+  TableChannel::Track t{first_row, TableChannel::kSearch, {}};
   const uint64_t rows = channel.rows() - first_row;
   if (rows <= 1) return t;
-  if (uint64_t(samples - 1) > TableChannel::kMaxFramesPerRow * rows) {
-    t.frame_rows = TableChannel::kSearch;
-    return t;
-  }
+  t.frames = view.frames;
+  if (uint64_t(samples - 1) > TableChannel::kMaxFramesPerRow * rows) return t;
   if (channel.row_at_frame.size() + samples >= TableChannel::kSearch)
     throw Error("more frames than a segment table can index (2^32)");
   t.frame_rows = uint32_t(channel.row_at_frame.size());

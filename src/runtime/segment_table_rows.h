@@ -27,13 +27,12 @@ inline constexpr size_t kVectorLaneStreams = 8;
 // would outnumber its rows kMaxFramesPerRow times) is searched, so that the table's
 // memory stays proportional to the clip's keys.
 struct TableChannel {
-  static constexpr uint32_t kOneRow = UINT32_MAX;      // a track of one segment
-  static constexpr uint32_t kSearch = UINT32_MAX - 1;  // sparse keys: search its frames
+  static constexpr uint32_t kSearch = UINT32_MAX;  // search the track's frames (none: one row)
   static constexpr uint32_t kMaxFramesPerRow = 4;
   struct Track {
     uint32_t first_row = 0;            // its rows start here
-    uint32_t frame_rows = kOneRow;     // its rows by frame start here in row_at_frame (or kOneRow, kSearch)
-    std::span<const uint32_t> frames;  // its key frames (kSearch)
+    uint32_t frame_rows = kSearch;     // its rows by frame start here in row_at_frame
+    std::span<const uint32_t> frames;  // kSearch: its key frames (empty: a single row)
   };
   std::vector<uint8_t> slots;          // the stream of each value of a row
   std::vector<uint32_t> values;        // the rows, slots.size() values each
@@ -44,11 +43,9 @@ struct TableChannel {
   // The row of joint j's segment holding `frame` (at most the clip's samples − 2).
   const uint32_t* row(size_t joint, uint32_t frame) const {
     const Track& t = tracks[joint];
-    uint32_t r = t.first_row;
-    if (t.frame_rows < kSearch)
-      r = row_at_frame[size_t(t.frame_rows) + frame];
-    else if (t.frame_rows == kSearch)
-      r += codec::segment_key(t.frames, frame);
+    // (A single row: segment_key of no frames is 0.)
+    const uint32_t r = t.frame_rows != kSearch ? row_at_frame[size_t(t.frame_rows) + frame]
+                                               : t.first_row + codec::segment_key(t.frames, frame);
     return values.data() + size_t(r) * slots.size();
   }
 };
