@@ -43,8 +43,8 @@ Crowd make_crowd(Codec codec, Variant variant, Isa isa, bool with_tables) {
     const CompressedClip& clip = compressed(sources[i % sources.size()], codec).clip;
     crowd.clip_of.push_back(&clip);
     std::unique_ptr<SegmentTable>& table = crowd.tables[&clip];
-    if (with_tables && !table) table = std::make_unique<SegmentTable>(clip);
-    crowd.contexts.push_back(table ? Context(*table, variant, isa) : Context(clip, variant, isa));
+    if (with_tables && !table) table = std::make_unique<SegmentTable>(clip, variant);
+    crowd.contexts.push_back(table ? Context(*table, isa) : Context(clip, variant, isa));
     crowd.poses.emplace_back(clip.num_joints());
     crowd.joints_total += clip.num_joints();
   }

@@ -28,8 +28,9 @@ constexpr size_t kRandomTimes = 4096;  // a power of two: the index wraps by mas
 struct Aids {
   const SeekIndex* index = nullptr;
   const SegmentTable* table = nullptr;
+  // (A table was built for one variant: `variant`.)
   Context context(const CompressedClip& clip, Variant variant, Isa isa) const {
-    return table ? Context(*table, variant, isa) : Context(clip, variant, isa, index);
+    return table ? Context(*table, isa) : Context(clip, variant, isa, index);
   }
 };
 
@@ -101,11 +102,11 @@ const SeekIndex& seek_index_of(const CompressedClip& clip) {
   return *index;
 }
 
-// The clip's SegmentTable, built once.
-const SegmentTable& segment_table_of(const CompressedClip& clip) {
-  static std::map<const CompressedClip*, std::unique_ptr<SegmentTable>> tables;
-  std::unique_ptr<SegmentTable>& table = tables[&clip];
-  if (!table) table = std::make_unique<SegmentTable>(clip);
+// The clip's SegmentTable for a decoder variant, built once.
+const SegmentTable& segment_table_of(const CompressedClip& clip, Variant variant) {
+  static std::map<std::pair<const CompressedClip*, Variant>, std::unique_ptr<SegmentTable>> tables;
+  std::unique_ptr<SegmentTable>& table = tables[{&clip, variant}];
+  if (!table) table = std::make_unique<SegmentTable>(clip, variant);
   return *table;
 }
 
@@ -159,7 +160,7 @@ void run_playback(benchmark::State& state, const BenchInfo& info) {
   const Isa isa = info.isa;
   const Aids none, indexed{&seek_index_of(*clip), nullptr};
   Aids tabled;
-  if (info.mode.find("_table") != std::string::npos) tabled.table = &segment_table_of(*clip);
+  if (info.mode.find("_table") != std::string::npos) tabled.table = &segment_table_of(*clip, v);
   if (info.mode == "sequential") run_sequential(state, *clip, v, isa, false, none);
   if (info.mode == "sequential_soa") run_sequential(state, *clip, v, isa, true, none);
   if (info.mode == "sequential_table") run_sequential(state, *clip, v, isa, false, tabled);

@@ -67,7 +67,7 @@ inline std::string check_vela_bytes(std::span<const uint8_t> bytes) {
     const SeekIndex index(clip, 3);  // walks every chained key: must succeed on an accepted clip
     Context indexed(clip, clip.variant, Isa::scalar, &index);
     const SegmentTable table(clip);  // decodes every key: must succeed on an accepted clip
-    Context tabled(table, clip.variant, Isa::scalar);
+    Context tabled(table, Isa::scalar);
     std::vector<Transformf> indexed_pose(clip.num_joints()), tabled_pose(clip.num_joints());
     for (const double fraction : {-0.1, 0.0, 0.37, 0.5, 1.0, 1.2, 0.2}) {
       sample_reference(clip, clip.duration() * fraction, reference);

@@ -195,7 +195,8 @@ TEST_F(BenchCommand, ASeekIndexIsReportedWithItsSpacingAndSize) {
       run_tool("bench " + path_ + " --mode random --poses 8 --seek-index 4 --json", status);
   ASSERT_EQ(status, 0) << out;
   EXPECT_NE(out.find("\"seek_index_keys\": 4,"), std::string::npos) << out;  // top level
-  EXPECT_NE(out.find("\"seek_index_keys\": 4, \"segment_table\": false}"), std::string::npos)
+  EXPECT_NE(out.find("\"seek_index_keys\": 4, \"segment_table\": false, \"segment_table_bytes\": 0}"),
+            std::string::npos)
       << out;                             // the result's
   const SeekIndex same(small_clip(), 4);  // the file holds this clip
   ASSERT_GT(same.snapshots(), 0u);
@@ -204,7 +205,9 @@ TEST_F(BenchCommand, ASeekIndexIsReportedWithItsSpacingAndSize) {
       << out;
   const std::string plain = run_tool("bench " + path_ + " --mode random --poses 8 --json", status);
   ASSERT_EQ(status, 0) << plain;
-  EXPECT_NE(plain.find("\"seek_index_keys\": 0, \"segment_table\": false}"), std::string::npos) << plain;
+  EXPECT_NE(plain.find("\"seek_index_keys\": 0, \"segment_table\": false, \"segment_table_bytes\": 0}"),
+            std::string::npos)
+      << plain;
   const std::string zero = run_tool("bench " + path_ + " --seek-index 0", status);
   EXPECT_NE(status, 0);
   EXPECT_NE(zero.find("--seek-index"), std::string::npos) << zero;
@@ -215,15 +218,16 @@ TEST_F(BenchCommand, ASegmentTableIsReportedWithItsSize) {
   const std::string out =
       run_tool("bench " + path_ + " --mode sequential --poses 8 --segment-table --json", status);
   ASSERT_EQ(status, 0) << out;
-  EXPECT_NE(out.find("\"segment_table\": true}"), std::string::npos) << out;  // the result's
-  const SegmentTable same(small_clip());                                      // the file holds this clip
-  EXPECT_NE(out.find("\"segment_table_bytes\": " + std::to_string(same.bytes()) + ","), std::string::npos)
-      << same.bytes() << "\n"
+  const SegmentTable same(small_clip());  // the file holds this clip (and its variant)
+  const std::string bytes = std::to_string(same.bytes());
+  EXPECT_NE(out.find("\"segment_table\": true, \"segment_table_bytes\": " + bytes + "}"), std::string::npos)
+      << bytes << "\n"
       << out;
   const std::string text = run_tool("bench " + path_ + " --mode random --segment-table", status);
   ASSERT_EQ(status, 0) << text;
-  EXPECT_NE(text.find("segment table: " + std::to_string(same.segments()) + " segments"), std::string::npos)
-      << text;
+  const std::string line = "segment table for " + std::string(variant_name(same.variant())) + ": " +
+                           std::to_string(same.segments()) + " segments, " + bytes + " bytes";
+  EXPECT_NE(text.find(line), std::string::npos) << line << "\n" << text;
   const std::string both = run_tool("bench " + path_ + " --seek-index 4 --segment-table", status);
   EXPECT_NE(status, 0);
   EXPECT_NE(both.find("--seek-index and --segment-table"), std::string::npos) << both;

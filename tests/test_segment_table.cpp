@@ -35,21 +35,29 @@ bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& 
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
 }
 
-// Every stream of every joint's lanes (constants and frames) holds the same bits: the
-// poses could agree while a lane's frames differ (refreshed on every call, say).
-bool same_lanes(Context& a, Context& b) {
-  const Context::State &x = a.state(), &y = b.state();
+// The streams a table's slots name (runtime/segment_table_rows.h), of a context.
+std::vector<const float*> rotation_streams(const Context::State& x) {
+  const runtime::RotationStore& r = x.rotation;
+  return {r.a[0], r.a[1], r.a[2], r.a[3], r.b[0], r.b[1], r.b[2], r.b[3],
+          r.c[0], r.c[1], r.c[2], r.d[0], r.d[1], r.d[2], r.rate};
+}
+std::vector<const float*> vector_streams(const runtime::VectorStore& v) {
+  return {v.value[0], v.value[1], v.value[2], v.velocity[0], v.velocity[1], v.velocity[2]};
+}
+
+// Every stream the variant reads, of every joint's lanes, and the frames hold the
+// same bits: the poses could agree while a lane's frames differ (refreshed on every
+// call, say).
+bool same_lanes(Context& tabled, Context& plain) {
+  const Context::State &x = tabled.state(), &y = plain.state();
   const auto same = [&](const void* p, const void* q) { return std::memcmp(p, q, x.joints * 4) == 0; };
-  bool all = same(x.rotation.rate, y.rotation.rate) && same(x.rotation.frame0, y.rotation.frame0) &&
-             same(x.rotation.frame1, y.rotation.frame1);
-  for (int c = 0; c < 4; ++c)
-    all = all && same(x.rotation.a[c], y.rotation.a[c]) && same(x.rotation.b[c], y.rotation.b[c]);
-  for (int c = 0; c < 3; ++c)
-    all = all && same(x.rotation.c[c], y.rotation.c[c]) && same(x.rotation.d[c], y.rotation.d[c]);
+  bool all = same(x.rotation.frame0, y.rotation.frame0) && same(x.rotation.frame1, y.rotation.frame1);
+  for (const uint8_t slot : x.table->rotation.slots)
+    all = all && same(rotation_streams(x)[slot], rotation_streams(y)[slot]);
   for (const auto& [v, w] : {std::pair{&x.translation, &y.translation}, std::pair{&x.scale, &y.scale}}) {
     all = all && same(v->frame0, w->frame0) && same(v->frame1, w->frame1);
-    for (int c = 0; c < 3; ++c)
-      all = all && same(v->value[c], w->value[c]) && same(v->velocity[c], w->velocity[c]);
+    for (int slot = 0; slot < 6; ++slot)
+      all = all && same(vector_streams(*v)[slot], vector_streams(*w)[slot]);
   }
   return all;
 }
@@ -78,14 +86,14 @@ std::vector<double> access_pattern(const CompressedClip& clip, uint32_t seed) {
 // sample every time of the pattern, and fresh contexts, to the same bits.
 void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<Variant>& variants,
                                  const std::string& what) {
-  const SegmentTable table(clip);
   const std::vector<double> times = access_pattern(clip, uint32_t(clip.num_joints()));
   std::vector<Transformf> with(clip.num_joints()), without(clip.num_joints());
   for (const Isa isa : kIsas) {
     if (!isa_supported(isa)) continue;
     for (const Variant variant : variants) {
       const std::string where = what + " " + isa_name(isa) + " " + variant_name(variant);
-      Context tabled(table, variant, isa);
+      const SegmentTable table(clip, variant);
+      Context tabled(table, isa);
       Context plain(clip, variant, isa);
       ASSERT_EQ(tabled.state().table, &table.rows()) << where;  // (the table in use, not ignored)
       for (const double t : times) {
@@ -95,7 +103,7 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
         ASSERT_TRUE(same_lanes(tabled, plain)) << where << " t=" << t;
       }
       for (size_t i = 0; i < times.size(); i += 10) {
-        Context cold(table, variant, isa);
+        Context cold(table, isa);
         Context cold_plain(clip, variant, isa);
         sample(cold, times[i], with);
         sample(cold_plain, times[i], without);
@@ -157,9 +165,9 @@ TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
   const SegmentTable table(clip);
   size_t searched = 0;
   for (const runtime::TableChannel::Track& t : table.rows().rotation.tracks)
-    searched += t.frame_rows == runtime::TableChannel::kSearch && !t.frames.empty() ? 1 : 0;
+    searched += t.frame_keys == runtime::TableChannel::kSearch && t.frames.size() > 2 ? 1 : 0;
   ASSERT_GT(searched, 0u);
-  EXPECT_LT(table.rows().rotation.row_at_frame.size(), (clip.num_samples - 1) * clip.num_joints());
+  EXPECT_LT(table.rows().rotation.key_at_frame.size(), (clip.num_samples - 1) * clip.num_joints());
   expect_same_bits_from_table(clip, variants_of(clip.codec), "sparse keys");
 }
 
@@ -181,8 +189,7 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
         expected += animated ? view.frames.size() - 1 : 1;
         for (uint32_t frame = 0; frame + 1 < clip.num_samples; ++frame) {
           const uint32_t key = animated ? codec::segment_key(view.frames, frame) : 0;
-          ASSERT_EQ(channel->row(j, frame),
-                    channel->values.data() + (channel->tracks[j].first_row + key) * channel->width())
+          ASSERT_EQ(channel->key(channel->tracks[j], frame), key)
               << codec_name(codec) << " joint " << j << " frame " << frame;
         }
       }
@@ -203,7 +210,7 @@ TEST(SegmentTable, OneTableServesACrowdOnTwoThreads) {
   std::vector<std::vector<Transformf>> a(kInstances, std::vector<Transformf>(clip.num_joints()));
   std::vector<std::vector<Transformf>> b = a;
   for (size_t i = 0; i < kInstances; ++i) {
-    tabled.emplace_back(table, default_variant(clip.codec), best_isa());
+    tabled.emplace_back(table, best_isa());
     plain.emplace_back(clip, default_variant(clip.codec), best_isa());
   }
   std::mt19937 rng(5);
@@ -228,20 +235,21 @@ TEST(SegmentTable, AMovedTableKeepsWorkingAndTheMovedFromOneThrows) {
   const size_t segments = first.segments();
   SegmentTable second(std::move(first));
   EXPECT_EQ(second.segments(), segments);
-  Context context(second, default_variant(clip.codec), best_isa());
+  Context context(second, best_isa());
   Context plain(clip, default_variant(clip.codec), best_isa());
   std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
   sample(context, 0.37 * clip.duration(), a);
   sample(plain, 0.37 * clip.duration(), b);
   EXPECT_TRUE(same_bits(a, b));
   EXPECT_THROW(first.segments(), Error);  // NOLINT(bugprone-use-after-move): what is tested
-  EXPECT_THROW(Context(first, default_variant(clip.codec), best_isa()), Error);
+  EXPECT_THROW(Context(first, best_isa()), Error);
 }
 
 TEST(SegmentTable, ContextsCheckTheVariantAndTimingChecksTheClip) {
   const CompressedClip& clip = testing::compressed_synthetic(Codec::expmap);
   const SegmentTable table(clip);
-  EXPECT_THROW(Context(table, Variant::slerp180_poly7, Isa::scalar), Error);  // not an expmap decoder
+  EXPECT_THROW(SegmentTable(clip, Variant::slerp180_poly7), Error);  // not an expmap decoder
+  EXPECT_EQ(table.variant(), clip.variant);
   const CompressedClip copy = clip;  // the same data at another address: not this clip
   PlaybackTimingSettings timing;
   timing.variant = default_variant(copy.codec);
@@ -252,6 +260,15 @@ TEST(SegmentTable, ContextsCheckTheVariantAndTimingChecksTheClip) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("segment table"), std::string::npos) << e.what();
   }
+  timing.variant = Variant::expmap_sincos;  // the table is of expmap_poly
+  ASSERT_EQ(table.variant(), Variant::expmap_poly);
+  try {
+    time_playback(clip, timing);
+    ADD_FAILURE() << "a table of another decoder variant accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("decoder variant expmap-poly"), std::string::npos) << e.what();
+  }
+  timing.variant = table.variant();
   const SeekIndex index(clip);
   timing.seek_index = &index;
   try {
@@ -280,7 +297,7 @@ TEST(SegmentTable, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
       continue;
     }
     ++builds;
-    Context tabled(*table, default_variant(clip.codec), best_isa());
+    Context tabled(*table, best_isa());
     Context plain(clip, default_variant(clip.codec), best_isa());
     std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
     std::mt19937 rng{uint32_t(bit)};

@@ -51,10 +51,11 @@ class Context {
   // Throws vela::Error if the index was built for another clip object.
   explicit Context(const CompressedClip& clip);
   Context(const CompressedClip& clip, Variant variant, Isa isa, const SeekIndex* seek_index = nullptr);
-  // Playing table.clip() from a SegmentTable of it (vela/segment_table.h; it must
-  // outlive the context): a key crossing copies a row instead of decoding the key,
-  // with the same poses, bit for bit.
-  Context(const SegmentTable& table, Variant variant, Isa isa);
+  // Playing table.clip() with table.variant() from a SegmentTable (vela/segment_table.h;
+  // it must outlive the context): a key crossing copies a row instead of decoding the
+  // key, with the same poses, bit for bit.
+  explicit Context(const SegmentTable& table);
+  Context(const SegmentTable& table, Isa isa);
   ~Context();
   Context(Context&&) noexcept;
   Context& operator=(Context&&) noexcept;

@@ -16,28 +16,33 @@ namespace vela {
 // crosses a key on ~6 of 44 joints per pose) and nearly all of it after a jump.
 //
 // A SegmentTable holds, for every segment of every track of one clip, the constants
-// a Context's lanes hold for it (velocity codecs: the key pose, q ⊗ axis, the axis
-// and the rate, 56 bytes a rotation segment; expmap 32, keyframe 44; translations
-// and scales 32), computed once by the same code. A Context given the table copies
-// a row where it would decode a key: poses are bit for bit the same, with any
-// decoder variant on any ISA. The price is memory: bytes(), several times the
-// compressed clip's (the README's "Segment tables" has the figures of the shared
-// clips), though still a fraction of the raw clip's.
+// a Context's lanes hold for it that one decoder variant reads (slerp180, onlerp:
+// the key pose and q ⊗ axis, and the rate, 36 bytes a rotation segment;
+// straightforward: the pose, the axis and the rate, 32; expmap 24; keyframe 36;
+// translations and scales 24), computed once by the Context's own code; the
+// segments' frames are the track's key frames. A Context given the table copies a
+// row where it would decode a key: poses are bit for bit the same, on any ISA. The
+// price is memory: bytes(), several times the compressed clip (about 40 bytes a
+// key; the README's "Segment tables" has the figures of the shared clips), though
+// still a fraction of the raw clip.
 //
-// Build one per clip, once, and give it to that clip's Contexts: any number of
-// them, on any threads (it is never written after construction). A SeekIndex adds
-// nothing to a Context with a table (no chain is replayed). A moved-from table
-// holds nothing: any use of it throws vela::Error.
+// Build one per clip (and variant), once, and give it to that clip's Contexts: any
+// number of them, on any threads (it is never written after construction). A
+// SeekIndex adds nothing to a Context with a table (no chain is replayed). A
+// moved-from table holds nothing: any use of it throws vela::Error.
 class SegmentTable {
  public:
-  // Decodes every track of `clip`, which must outlive the table and not change.
-  // Throws vela::Error naming the clip and the joint if a track is corrupt.
+  // Decodes every track of `clip`, which must outlive the table and not change, for
+  // `variant` (default: the clip's). Throws vela::Error if the variant cannot play the
+  // clip's codec, or naming the clip and the joint if a track is corrupt.
   explicit SegmentTable(const CompressedClip& clip);
+  SegmentTable(const CompressedClip& clip, Variant variant);
   ~SegmentTable();
   SegmentTable(SegmentTable&&) noexcept;
   SegmentTable& operator=(SegmentTable&&) noexcept;
 
   const CompressedClip& clip() const;
+  Variant variant() const;
   size_t segments() const;  // rows, over all tracks (a constant track has one)
   size_t bytes() const;     // memory held
 

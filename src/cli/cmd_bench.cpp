@@ -10,9 +10,10 @@
 // (cold: one pool) warm-up, for instruction counting under valgrind --tool=callgrind
 // (see tools/callgrind_pose.sh; timings there mean nothing). `--seek-index K` gives
 // every context a SeekIndex of the clip, kept every K keys (vela/seek_index.h);
-// `--segment-table` plays every context from a SegmentTable of the clip
-// (vela/segment_table.h).
+// `--segment-table` plays every context from a SegmentTable of the clip, one for each
+// decoder variant measured (vela/segment_table.h).
 #include <cstdio>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -74,7 +75,10 @@ std::optional<uint32_t> whole_number(Args& args, const std::string& name, uint32
   return value ? std::optional<uint32_t>(uint32_t(*value)) : std::nullopt;
 }
 
-std::string result_json(const PlaybackTiming& t) {
+// The SegmentTable of each decoder variant measured (--segment-table).
+using Tables = std::map<Variant, SegmentTable>;
+
+std::string result_json(const PlaybackTiming& t, const Tables& tables) {
   JsonObject o;
   o.add("isa", isa_name(t.isa))
       .add("variant", variant_name(t.variant))
@@ -91,13 +95,14 @@ std::string result_json(const PlaybackTiming& t) {
       .add("clock", t.clock == TimingClock::wall ? "wall" : "thread_cpu")
       .add("layout", t.layout == PoseLayout::soa ? "soa" : "transforms")
       .add("seek_index_keys", double(t.seek_index_keys))
-      .add_bool("segment_table", t.segment_table);
+      .add_bool("segment_table", t.segment_table)
+      .add("segment_table_bytes", t.segment_table ? double(tables.at(t.variant).bytes()) : 0.0);
   if (!t.note.empty()) o.add("note", t.note);
   return o.str();
 }
 
 void print_table(const std::string& path, const CompressedClip& clip, const SeekIndex* index,
-                 const SegmentTable* table, const std::vector<PlaybackTiming>& results,
+                 const Tables& tables, const std::vector<PlaybackTiming>& results,
                  const std::vector<std::string>& skipped) {
   const bool wall = !results.empty() && results.front().clock == TimingClock::wall;
   std::printf("%s: clip '%s', %zu joints, codec %s, %.6g s at %g Hz; median of %u batches, %s time\n",
@@ -107,9 +112,9 @@ void print_table(const std::string& path, const CompressedClip& clip, const Seek
   if (index)
     std::printf("seek index: every %u keys, %zu snapshots, %zu bytes\n", index->every_keys(),
                 index->snapshots(), index->bytes());
-  if (table)
-    std::printf("segment table: %zu segments, %zu bytes (the compressed clip: %zu payload bytes)\n",
-                table->segments(), table->bytes(), clip.payload.size());
+  for (const auto& [variant, table] : tables)
+    std::printf("segment table for %s: %zu segments, %zu bytes (the clip's payload: %zu bytes)\n",
+                variant_name(variant), table.segments(), table.bytes(), clip.payload.size());
   std::printf("%-7s %-16s %-11s %12s %12s %8s\n", "isa", "variant", "mode", "ns/pose", "ns/joint", "IQR");
   for (const PlaybackTiming& t : results)
     std::printf("%-7s %-16s %-11s %12.1f %12.3f %7.1f%%\n", isa_name(t.isa), variant_name(t.variant),
@@ -146,15 +151,15 @@ int run_bench(Args& args) {
   const std::vector<PlaybackMode> modes = chosen_modes(mode_text);
   std::optional<SeekIndex> index;
   if (seek_keys) index.emplace(clip, *seek_keys);
-  std::optional<SegmentTable> table;
-  if (with_table) table.emplace(clip);
+  Tables tables;
+  if (with_table)
+    for (const Variant variant : variants) tables.try_emplace(variant, clip, variant);
 
   PlaybackTimingSettings settings;
   settings.repetitions = repetitions;
   settings.clock = wall ? TimingClock::wall : TimingClock::thread_cpu;
   settings.layout = layout == "soa" ? PoseLayout::soa : PoseLayout::transforms;
   settings.seek_index = index ? &*index : nullptr;
-  settings.segment_table = table ? &*table : nullptr;
   if (poses) {  // exactly one batch of `poses`, for instruction counting
     settings.repetitions = 1;
     settings.min_batch_poses = *poses;
@@ -167,16 +172,17 @@ int run_bench(Args& args) {
       for (const PlaybackMode mode : modes) {
         settings.isa = isa;
         settings.variant = variant;
+        settings.segment_table = with_table ? &tables.at(variant) : nullptr;
         settings.mode = mode;
         results.push_back(time_playback(clip, settings));
       }
 
   if (!json) {
-    print_table(path, clip, settings.seek_index, settings.segment_table, results, skipped);
+    print_table(path, clip, settings.seek_index, tables, results, skipped);
     return 0;
   }
   std::string list;
-  for (const PlaybackTiming& t : results) list += (list.empty() ? "" : ", ") + result_json(t);
+  for (const PlaybackTiming& t : results) list += (list.empty() ? "" : ", ") + result_json(t, tables);
   std::string skipped_list;
   for (const std::string& isa : skipped)
     skipped_list += (skipped_list.empty() ? "" : ", ") + json_string(isa);
@@ -189,7 +195,6 @@ int run_bench(Args& args) {
       .raw("unsupported_isas", "[" + skipped_list + "]")
       .add("seek_index_keys", index ? double(index->every_keys()) : 0.0)
       .add("seek_index_bytes", index ? double(index->bytes()) : 0.0)
-      .add("segment_table_bytes", table ? double(table->bytes()) : 0.0)
       .raw("results", "[" + list + "]");
   std::printf("%s\n", o.str().c_str());
   return 0;

@@ -14,6 +14,7 @@
 #include "vela/playback_timing.h"
 #include "vela/readers.h"
 #include "vela/runtime.h"
+#include "vela/segment_table.h"
 #include "vela/synthetic.h"
 #include "vela/validation.h"
 #include "vela/vela_file.h"
@@ -121,6 +122,41 @@ void print_speed(const CompressedClip& clip) {
   }
 }
 
+PlaybackTiming time_mode(const CompressedClip& clip, PlaybackMode mode, const SegmentTable* table) {
+  PlaybackTimingSettings settings;
+  settings.isa = default_isa();
+  settings.variant = clip.variant;
+  settings.mode = mode;
+  settings.segment_table = table;
+  return time_playback(clip, settings);
+}
+
+// The opt-in SegmentTable: the same bits at every source sample, its memory, and the
+// speed it buys on the default ISA.
+void print_segment_table(const CompressedClip& clip, uint64_t file_bytes) {
+  const SegmentTable table(clip);
+  Context plain(clip), tabled(table);
+  std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+  for (uint32_t i = 0; i < clip.num_samples; ++i) {
+    const double t = (i + 0.5) / clip.sample_rate;
+    sample(plain, t, a);
+    sample(tabled, t, b);
+    if (std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) != 0)
+      throw Error("demo: a context playing from the segment table samples other bits (sample " +
+                  std::to_string(i) + ")");
+  }
+  std::printf(
+      "\nfrom a SegmentTable (every segment decoded once; %zu B in memory, %.1fx the file): the "
+      "same bits at all %u source samples; %s, %s:\n",
+      table.bytes(), double(table.bytes()) / double(file_bytes), clip.num_samples, isa_name(default_isa()),
+      variant_name(clip.variant));
+  for (const PlaybackMode mode : {PlaybackMode::sequential, PlaybackMode::random}) {
+    const PlaybackTiming without = time_mode(clip, mode, nullptr), with = time_mode(clip, mode, &table);
+    std::printf("  %-10s %9.1f ns/pose without, %9.1f with: %5.1fx\n", playback_mode_name(mode),
+                without.ns_per_pose, with.ns_per_pose, without.ns_per_pose / with.ns_per_pose);
+  }
+}
+
 int run_demo(Args& args) {
   const std::string clip_path = args.take_value("--clip").value_or("");
   args.finish();
@@ -131,6 +167,7 @@ int run_demo(Args& args) {
   print_round_trip(result.clip, file_bytes);
   const bool valid = print_validation(result.clip, source);
   print_speed(result.clip);
+  print_segment_table(result.clip, file_bytes);
   std::printf("\ndefault ISA here: %s\n", isa_name(default_isa()));
   if (!valid) std::printf("\nvalidation FAILED: a path is outside its documented bound\n");
   return valid ? 0 : 1;

@@ -84,52 +84,51 @@ void give_cursor_slots(const std::vector<codec::TrackView>& views, std::vector<C
 }
 
 // Copies the table's row of joint j's segment holding `frame` into its lanes (`lanes`:
-// the stream of each slot). The widths the codecs' rows have are unrolled: a key
-// crossing is this copy.
+// the stream of each slot) and its frames. The widths the variants' rows have are
+// unrolled: a key crossing is this copy.
 template <size_t kWidth>
-inline void copy_values(uint32_t* const* lanes, size_t j, const uint32_t* row) {
+inline void copy_values(float* const* lanes, size_t j, const float* row) {
   for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
 }
-inline void copy_row(const TableChannel& channel, const std::vector<uint32_t*>& lanes, size_t j,
-                     uint32_t frame) {
-  const uint32_t* row = channel.row(j, frame);
+inline void copy_row(const TableChannel& channel, const std::vector<float*>& lanes, int32_t* frame0,
+                     int32_t* frame1, size_t j, uint32_t frame) {
+  const TableChannel::Track& t = channel.tracks[j];
+  const uint32_t key = channel.key(t, frame);
+  const float* row = channel.row(t, key);
   switch (lanes.size()) {
-    case 14:  // velocity codecs' rotations
-      return copy_values<14>(lanes.data(), j, row);
-    case 11:  // keyframe's
-      return copy_values<11>(lanes.data(), j, row);
-    case 8:  // expmap's rotations, translations, scales
-      return copy_values<8>(lanes.data(), j, row);
+    case 9:  // slerp180, onlerp, nlerp
+      copy_values<9>(lanes.data(), j, row);
+      break;
+    case 8:  // straightforward
+      copy_values<8>(lanes.data(), j, row);
+      break;
+    case 6:  // expmap, translations, scales
+      copy_values<6>(lanes.data(), j, row);
+      break;
     default:
       for (size_t k = 0; k < lanes.size(); ++k) lanes[k][j] = row[k];
   }
+  frame0[j] = int32_t(t.frames[key]);  // (below 2^24, or kOneSegment's)
+  frame1[j] = int32_t(t.frames[key + 1]);
 }
 
 // The streams of a channel's rows' slots.
-std::vector<uint32_t*> slot_streams(const TableChannel& channel, const std::vector<uint32_t*>& streams) {
-  std::vector<uint32_t*> out;
+std::vector<float*> slot_streams(const TableChannel& channel, const std::vector<float*>& streams) {
+  std::vector<float*> out;
   for (uint8_t s : channel.slots) out.push_back(streams.at(s));
   return out;
 }
-std::vector<uint32_t*> streams_of(const RotationStore& r) {
-  std::vector<uint32_t*> out;
-  const auto add = [&](void* p) { out.push_back(static_cast<uint32_t*>(p)); };
-  for (float* p : r.a) add(p);
-  for (float* p : r.b) add(p);
-  for (float* p : r.c) add(p);
-  for (float* p : r.d) add(p);
-  add(r.rate);
-  add(r.frame0);
-  add(r.frame1);
+std::vector<float*> streams_of(const RotationStore& r) {
+  std::vector<float*> out(r.a, r.a + 4);
+  out.insert(out.end(), r.b, r.b + 4);
+  out.insert(out.end(), r.c, r.c + 3);
+  out.insert(out.end(), r.d, r.d + 3);
+  out.push_back(r.rate);
   return out;
 }
-std::vector<uint32_t*> streams_of(const VectorStore& v) {
-  std::vector<uint32_t*> out;
-  const auto add = [&](void* p) { out.push_back(static_cast<uint32_t*>(p)); };
-  for (float* p : v.value) add(p);
-  for (float* p : v.velocity) add(p);
-  add(v.frame0);
-  add(v.frame1);
+std::vector<float*> streams_of(const VectorStore& v) {
+  std::vector<float*> out(v.value, v.value + 3);
+  out.insert(out.end(), v.velocity, v.velocity + 3);
   return out;
 }
 
@@ -163,11 +162,11 @@ void Context::State::invalidate() {
 
 void Context::State::prepare_from_table(uint32_t frame) {
   const auto nothing = [] {};
-  const auto refresh = [&](FreshFrames& fresh, const int32_t* frame0, const int32_t* frame1,
-                           const TableChannel& channel, const std::vector<uint32_t*>& lanes) {
+  const auto refresh = [&](FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
+                           const std::vector<float*>& lanes) {
     refresh_channel(
-        *this, fresh, frame0, frame1, int32_t(frame), [&](size_t j) { copy_row(channel, lanes, j, frame); },
-        nothing);
+        *this, fresh, frame0, frame1, int32_t(frame),
+        [&](size_t j) { copy_row(channel, lanes, frame0, frame1, j, frame); }, nothing);
   };
   refresh(fresh_rotation, rotation.frame0, rotation.frame1, table->rotation, rotation_slots);
   refresh(fresh_translation, translation.frame0, translation.frame1, table->translation, translation_slots);
@@ -303,7 +302,9 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa, const See
   s.invalidate();
 }
 
-Context::Context(const SegmentTable& table, Variant variant, Isa isa) : Context(table.clip(), variant, isa) {
+Context::Context(const SegmentTable& table) : Context(table, default_isa()) {}
+
+Context::Context(const SegmentTable& table, Isa isa) : Context(table.clip(), table.variant(), isa) {
   State& s = *state_;
   s.table = &table.rows();
   s.rotation_slots = slot_streams(s.table->rotation, streams_of(s.rotation));

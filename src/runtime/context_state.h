@@ -83,9 +83,9 @@ struct Context::State {
   std::vector<std::optional<codec::RotationChainCursor>> rotation_chains;
   std::vector<std::optional<codec::VectorChainCursor>> translation_chains, scale_chains;
   // With a SegmentTable: its rows, and each channel's streams in the order its rows'
-  // slots name them.
+  // slots name them (the frames are written from the track's key frames).
   const SegmentTable::Rows* table = nullptr;
-  std::vector<uint32_t*> rotation_slots, translation_slots, scale_slots;
+  std::vector<float*> rotation_slots, translation_slots, scale_slots;
   std::vector<uint32_t> stale_lanes;                       // scratch of find_stale
   std::unique_ptr<runtime::ChainCrossingBatch> crossings;  // the chained tracks' queued steps
 

@@ -105,7 +105,7 @@ class PlaybackRunner {
   }
 
   Context make_context() const {
-    if (settings_.segment_table) return Context(*settings_.segment_table, settings_.variant, settings_.isa);
+    if (settings_.segment_table) return Context(*settings_.segment_table, settings_.isa);
     return Context(clip_, settings_.variant, settings_.isa, settings_.seek_index);
   }
 
@@ -196,6 +196,9 @@ void check_settings(const CompressedClip& clip, const PlaybackTimingSettings& s)
   if (s.segment_table && &s.segment_table->clip() != &clip)
     throw Error(where + "the segment table was built for clip '" + s.segment_table->clip().name +
                 "' at another address");
+  if (s.segment_table && s.segment_table->variant() != s.variant)
+    throw Error(where + "the segment table was built for decoder variant " +
+                variant_name(s.segment_table->variant()) + ", not " + variant_name(s.variant));
 }
 
 // Poses per timed batch: enough for min_batch_seconds at the warm-up's speed,

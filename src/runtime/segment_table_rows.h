@@ -13,40 +13,46 @@ namespace vela {
 namespace runtime {
 
 // The rotation streams of a Context in one order (RotationStore: a0–3 b0–3 c0–2
-// d0–2 rate frame0 frame1) and the vector ones (VectorStore: value0–2 velocity0–2
-// frame0 frame1), so that a row's slot can name the stream it goes to.
-inline constexpr size_t kRotationLaneStreams = 17;
-inline constexpr size_t kVectorLaneStreams = 8;
+// d0–2 rate) and the vector ones (VectorStore: value0–2 velocity0–2), so that a
+// row's slot can name the stream it goes to. (The frames come from the track.)
+inline constexpr size_t kRotationLaneStreams = 15;
+inline constexpr size_t kVectorLaneStreams = 6;
 
 // One channel (rotations, translations or scales) of a clip: each track's segments,
-// one row each, joint after joint. A row is `slots.size()` 32-bit values, the lane
-// values of the streams `slots` names (as bits: floats, and the frames as int32).
-// An animated track with a key every few frames also has the row of each frame it
+// one row each, joint after joint. A row is `slots.size()` floats, the lane values of
+// the streams `slots` names: those the table's decoder variant reads. A segment's
+// frames are its track's key frames (key, key + 1), or 0 and never for a constant
+// or bind track.
+// An animated track with a key every few frames also has the key of each frame it
 // can be sampled at (0 … the clip's samples − 2: runtime/frame_position.h), so that
 // finding a segment is one load, not a search; one with sparser keys (whose frames
-// would outnumber its rows kMaxFramesPerRow times) is searched, so that the table's
-// memory stays proportional to the clip's keys.
+// would outnumber its segments kMaxFramesPerRow times) is searched, so that the
+// table's memory stays proportional to the clip's keys.
 struct TableChannel {
-  static constexpr uint32_t kSearch = UINT32_MAX;  // search the track's frames (none: one row)
+  static constexpr uint32_t kSearch = UINT32_MAX;  // search the track's frames
   static constexpr uint32_t kMaxFramesPerRow = 4;
   struct Track {
     uint32_t first_row = 0;            // its rows start here
-    uint32_t frame_rows = kSearch;     // its rows by frame start here in row_at_frame
-    std::span<const uint32_t> frames;  // kSearch: its key frames (empty: a single row)
+    uint32_t frame_keys = kSearch;     // its keys by frame start here in key_at_frame
+    std::span<const uint32_t> frames;  // its key frames (constant and bind tracks: kOneSegment)
   };
+  // The frames of a constant or bind track's one segment, as its lane holds them: 0 and
+  // never (kNeverFrame). (An animated track's frames are below 2^24: a lane holds
+  // them as they are.)
+  static constexpr uint32_t kOneSegment[2] = {0, uint32_t(INT32_MAX)};
   std::vector<uint8_t> slots;          // the stream of each value of a row
-  std::vector<uint32_t> values;        // the rows, slots.size() values each
-  std::vector<uint32_t> row_at_frame;  // dense animated tracks': the row of each frame
+  std::vector<float> values;           // the rows, slots.size() values each
+  std::vector<uint32_t> key_at_frame;  // dense animated tracks': the key of each frame
   std::vector<Track> tracks;           // one per joint
   size_t width() const { return slots.size(); }
   size_t rows() const { return values.size() / slots.size(); }
-  // The row of joint j's segment holding `frame` (at most the clip's samples − 2).
-  const uint32_t* row(size_t joint, uint32_t frame) const {
-    const Track& t = tracks[joint];
-    // (A single row: segment_key of no frames is 0.)
-    const uint32_t r = t.frame_rows != kSearch ? row_at_frame[size_t(t.frame_rows) + frame]
-                                               : t.first_row + codec::segment_key(t.frames, frame);
-    return values.data() + size_t(r) * slots.size();
+  // The key of track t's segment holding `frame` (at most the clip's samples − 2).
+  uint32_t key(const Track& t, uint32_t frame) const {
+    if (t.frame_keys != kSearch) return key_at_frame[size_t(t.frame_keys) + frame];
+    return t.frames.size() == 2 ? 0 : codec::segment_key(t.frames, frame);
+  }
+  const float* row(const Track& t, uint32_t key) const {
+    return values.data() + (size_t(t.first_row) + key) * slots.size();
   }
 };
 
@@ -54,6 +60,7 @@ struct TableChannel {
 
 struct SegmentTable::Rows {
   const CompressedClip* clip = nullptr;
+  Variant variant = Variant::slerp180_poly7;
   runtime::TableChannel rotation, translation, scale;
 };
 
