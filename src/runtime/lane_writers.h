@@ -2,11 +2,13 @@
 // (the constants the kernels read). The refresh of a stale lane writes them; a
 // SegmentTable keeps them for every segment, written by these same functions, so
 // that a lane copied from a table holds bit for bit what a refresh would write.
+// (Inline: every key crossing writes.)
 #pragma once
 
 #include <cstddef>
 
 #include "codec/chain_cursors.h"
+#include "codec/chain_math.h"
 #include "codec/track_view.h"
 #include "runtime/context_state.h"
 #include "vela/compressed_clip.h"
@@ -14,16 +16,65 @@
 
 namespace vela::runtime {
 
+// Velocity codecs: e = q ⊗ (axis, 0), 90° from q in 4D, in double before rounding.
+// (Chained crossings compute the same in lanes: simd/chain_crossings_impl.h.)
+inline void write_velocity(RotationStore& r, size_t j, const Quatd& q, const Vec3d& axis, double speed) {
+  const Quatd e = q * Quatd(axis.x, axis.y, axis.z, 0.0);
+  for (int c = 0; c < 4; ++c) {
+    r.a[c][j] = float(q[c]);
+    r.b[c][j] = float(e[c]);
+  }
+  for (int c = 0; c < 3; ++c) r.c[c][j] = float(axis[c]);
+  r.rate[j] = float(speed * 0.5);
+}
+
 // A rotation segment of `codec` into lane j: velocity codecs a = q, b = q ⊗ (axis, 0),
 // c = axis, rate = speed/2; expmap c = v0, d = delta; keyframe a = q, b = q1,
 // rate = 1/(frame1 − frame0). Always frame0 and frame1.
-void write_rotation(RotationStore& r, Codec codec, size_t j, const RotationSegment& seg);
+inline void write_rotation(RotationStore& r, Codec codec, size_t j, const RotationSegment& seg) {
+  r.frame0[j] = stream_frame(seg.frame0);
+  r.frame1[j] = stream_frame(seg.frame1);
+  if (codec == Codec::expmap) {
+    for (int c = 0; c < 3; ++c) {
+      r.c[c][j] = float(seg.v0[c]);
+      r.d[c][j] = float(seg.delta[c]);
+    }
+    return;
+  }
+  const Quatd& q = seg.q;
+  if (codec == Codec::keyframe) {
+    const Quatd q1 = seg.frame1 == kForever ? q : seg.q1;
+    for (int c = 0; c < 4; ++c) {
+      r.a[c][j] = float(q[c]);
+      r.b[c][j] = float(q1[c]);
+    }
+    r.rate[j] =
+        seg.frame1 == kForever || seg.frame1 <= seg.frame0 ? 0.0f : float(1.0 / (seg.frame1 - seg.frame0));
+    return;
+  }
+  write_velocity(r, j, q, seg.axis, seg.speed);
+}
 
 // A velocity_chained key straight from its cursor, as velocity_segment would build it.
-void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& view,
-                            const codec::RotationChainCursor& c);
+inline void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& view,
+                                   const codec::RotationChainCursor& c) {
+  const uint32_t frame0 = view.frames[c.key], frame1 = view.frames[c.key + 1];
+  r.frame0[j] = stream_frame(frame0);
+  r.frame1[j] = stream_frame(frame1);
+  Vec3d axis;
+  double angle = 0;
+  c.axis_angle(axis, angle);
+  write_velocity(r, j, c.pose, axis, codec::segment_speed(angle, frame0, frame1));
+}
 
 // A translation or scale segment: value, velocity, frame0, frame1.
-void write_vector(VectorStore& v, size_t j, const VectorSegment& seg);
+inline void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
+  v.frame0[j] = stream_frame(seg.frame0);
+  v.frame1[j] = stream_frame(seg.frame1);
+  for (int c = 0; c < 3; ++c) {
+    v.value[c][j] = float(seg.value[c]);
+    v.velocity[c][j] = float(seg.velocity[c]);
+  }
+}
 
 }  // namespace vela::runtime
