@@ -147,20 +147,21 @@ void run_cold(benchmark::State& state, const CompressedClip& clip, Variant varia
 }
 
 void run_playback(benchmark::State& state, const BenchInfo& info) {
+  const Variant v = info.variant;
+  const Isa isa = info.isa;
   const CompressedClip* clip = nullptr;
+  const Aids none;
+  Aids indexed, tabled;  // (built for the modes that use them only)
   try {
     clip = &compressed(info.clip, info.codec).clip;
+    if (info.mode.find("_indexed") != std::string::npos) indexed.index = &seek_index_of(*clip);
+    if (info.mode.find("_table") != std::string::npos) tabled.table = &segment_table_of(*clip, v);
   } catch (const std::exception& e) {
     state.SkipWithError(e.what());
     for (auto _ : state) {
     }
     return;
   }
-  const Variant v = info.variant;
-  const Isa isa = info.isa;
-  const Aids none, indexed{&seek_index_of(*clip), nullptr};
-  Aids tabled;
-  if (info.mode.find("_table") != std::string::npos) tabled.table = &segment_table_of(*clip, v);
   if (info.mode == "sequential") run_sequential(state, *clip, v, isa, false, none);
   if (info.mode == "sequential_soa") run_sequential(state, *clip, v, isa, true, none);
   if (info.mode == "sequential_table") run_sequential(state, *clip, v, isa, false, tabled);

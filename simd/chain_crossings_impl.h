@@ -5,7 +5,7 @@
 // Each lane does what the scalar decoder does for one track, operation for
 // operation and in the same order: chain_step (codec/chain_math.h) from the key left
 // to the pose at the entered key, then the entered segment's constants as the
-// runtime's scalar write computes them (context.cpp: axis_angle, segment_speed,
+// runtime's scalar write computes them (runtime/lane_writers.h: axis_angle, segment_speed,
 // e = q ⊗ (axis, 0)). IEEE + − × ÷ √ round the same in a lane as in a scalar
 // register and nothing is fused (-ffp-contract=off), so the results are bit for bit
 // the scalar ones (tests/test_chain_crossings.cpp checks every ISA). A change here

@@ -35,16 +35,6 @@ bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& 
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
 }
 
-// The streams a table's slots name (runtime/segment_table_rows.h), of a context.
-std::vector<const float*> rotation_streams(const Context::State& x) {
-  const runtime::RotationStore& r = x.rotation;
-  return {r.a[0], r.a[1], r.a[2], r.a[3], r.b[0], r.b[1], r.b[2], r.b[3],
-          r.c[0], r.c[1], r.c[2], r.d[0], r.d[1], r.d[2], r.rate};
-}
-std::vector<const float*> vector_streams(const runtime::VectorStore& v) {
-  return {v.value[0], v.value[1], v.value[2], v.velocity[0], v.velocity[1], v.velocity[2]};
-}
-
 // Every stream the variant reads, of every joint's lanes, and the frames hold the
 // same bits: the poses could agree while a lane's frames differ (refreshed on every
 // call, say).
@@ -53,11 +43,11 @@ bool same_lanes(Context& tabled, Context& plain) {
   const auto same = [&](const void* p, const void* q) { return std::memcmp(p, q, x.joints * 4) == 0; };
   bool all = same(x.rotation.frame0, y.rotation.frame0) && same(x.rotation.frame1, y.rotation.frame1);
   for (const uint8_t slot : x.table->rotation.slots)
-    all = all && same(rotation_streams(x)[slot], rotation_streams(y)[slot]);
+    all = all && same(runtime::lane_streams(x.rotation)[slot], runtime::lane_streams(y.rotation)[slot]);
   for (const auto& [v, w] : {std::pair{&x.translation, &y.translation}, std::pair{&x.scale, &y.scale}}) {
     all = all && same(v->frame0, w->frame0) && same(v->frame1, w->frame1);
-    for (int slot = 0; slot < 6; ++slot)
-      all = all && same(vector_streams(*v)[slot], vector_streams(*w)[slot]);
+    for (size_t slot = 0; slot < runtime::kVectorLaneStreams; ++slot)
+      all = all && same(runtime::lane_streams(*v)[slot], runtime::lane_streams(*w)[slot]);
   }
   return all;
 }
@@ -167,7 +157,6 @@ TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
   for (const runtime::TableChannel::Track& t : table.rows().rotation.tracks)
     searched += t.frame_keys == runtime::TableChannel::kSearch && t.frames.size() > 2 ? 1 : 0;
   ASSERT_GT(searched, 0u);
-  EXPECT_LT(table.rows().rotation.key_at_frame.size(), (clip.num_samples - 1) * clip.num_joints());
   expect_same_bits_from_table(clip, variants_of(clip.codec), "sparse keys");
 }
 
@@ -186,7 +175,12 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
       for (size_t j = 0; j < clip.num_joints(); ++j) {
         const codec::TrackView& view = (*tracks)[j];
         const bool animated = view.header.kind == TrackKind::animated;
-        expected += animated ? view.frames.size() - 1 : 1;
+        const size_t segments = animated ? view.frames.size() - 1 : 1;
+        expected += segments;
+        // The key of each frame where there are at most 4 frames a segment, else searched.
+        const bool dense = segments > 1 && clip.num_samples - 1 <= 4 * segments;
+        EXPECT_EQ(channel->tracks[j].frame_keys != runtime::TableChannel::kSearch, dense)
+            << codec_name(codec) << " joint " << j << ": " << segments << " segments";
         for (uint32_t frame = 0; frame + 1 < clip.num_samples; ++frame) {
           const uint32_t key = animated ? codec::segment_key(view.frames, frame) : 0;
           ASSERT_EQ(channel->key(channel->tracks[j], frame), key)
@@ -196,8 +190,59 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
     }
     EXPECT_EQ(table.segments(), expected) << codec_name(codec);
     EXPECT_GT(expected, 3 * clip.num_joints()) << codec_name(codec);  // animated tracks there
-    EXPECT_GE(table.bytes(), expected * rows.translation.width() * 4);
+    EXPECT_EQ(table.bytes(), SegmentTable::bytes_for(clip, clip.variant)) << codec_name(codec);
+    EXPECT_GE(table.bytes(), expected * rows.translation.width() * sizeof(float));
     EXPECT_EQ(&table.clip(), &clip);
+  }
+}
+
+// A table's size is known before it is built, and memory stays proportional to the
+// keys even where a clip has very many samples and few keys.
+TEST(SegmentTable, BytesForCountsWhatATableHolds) {
+  for (const Codec codec : kCodecs)
+    for (const Variant variant : variants_of(codec)) {
+      const CompressedClip& clip = testing::compressed_synthetic(codec);
+      EXPECT_EQ(SegmentTable(clip, variant).bytes(), SegmentTable::bytes_for(clip, variant))
+          << codec_name(codec) << " " << variant_name(variant);
+    }
+  EXPECT_THROW(SegmentTable::bytes_for(testing::compressed_synthetic(Codec::expmap), Variant::onlerp), Error);
+  // The same keys 100 000 frames apart in a clip of 2^24 samples: every track searched.
+  CompressedClip stretched = testing::compressed_synthetic(Codec::velocity);
+  for (uint32_t& frame : stretched.key_frames) frame *= 100000;
+  stretched.num_samples = 47 * 100000 + 1;
+  ASSERT_LE(stretched.num_samples, 1u << 24);
+  const SegmentTable table(stretched);
+  EXPECT_TRUE(table.rows().rotation.key_at_frame.empty());
+  EXPECT_LT(table.bytes(), 64 * table.segments() + 4096);
+  Context tabled(table, best_isa()), plain(stretched, stretched.variant, best_isa());
+  std::vector<Transformf> x(stretched.num_joints()), y(stretched.num_joints());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> any(0.0, stretched.duration());
+  for (int i = 0; i < 300; ++i) {
+    const double t = i < 100 ? stretched.duration() * 0.3 + i / 60.0 : any(rng);
+    sample(tabled, t, x);
+    sample(plain, t, y);
+    ASSERT_TRUE(same_bits(x, y)) << "t=" << t;
+  }
+}
+
+// A clip of one sample (which the loader rejects, but a clip built in memory can
+// be): every track played at frame 0, as without the table.
+TEST(SegmentTable, PlaysAClipOfOneSampleAsWithoutIt) {
+  CompressedClip clip = testing::compressed_synthetic(Codec::velocity);
+  clip.num_samples = 1;
+  std::optional<SegmentTable> table;
+  try {
+    table.emplace(clip);
+  } catch (const Error&) {
+    return;  // refusing it is fine too
+  }
+  Context tabled(*table, Isa::scalar), plain(clip, clip.variant, Isa::scalar);
+  std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+  for (const double t : {0.0, 0.5, 3.0}) {
+    sample(tabled, t, a);
+    sample(plain, t, b);
+    ASSERT_TRUE(same_bits(a, b)) << t;
   }
 }
 

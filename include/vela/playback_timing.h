@@ -48,7 +48,8 @@ struct PlaybackTimingSettings {
   uint32_t seed = 1;             // random mode: times are reproducible
   TimingClock clock = TimingClock::thread_cpu;
   const SeekIndex* seek_index = nullptr;  // of this clip, given to every context (null: none)
-  // Of this clip: every context plays from it (null: none). Not with a seek_index.
+  // Of this clip and of `variant`: every context plays from it (null: none). Not
+  // with a seek_index.
   const SegmentTable* segment_table = nullptr;
 };
 
@@ -77,8 +78,9 @@ struct PlaybackTiming {
 };
 
 // Throws vela::Error if the variant cannot play the clip's codec, the ISA is not
-// supported here, the clip has no joints, a setting is out of range, or the seek
-// index or segment table is of another clip object (or both are given).
+// supported here, the clip has no joints, a setting is out of range, the seek index
+// or segment table is of another clip object (or both are given), or the table is
+// of another decoder variant.
 PlaybackTiming time_playback(const CompressedClip& clip, const PlaybackTimingSettings& settings);
 
 }  // namespace vela

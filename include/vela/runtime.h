@@ -56,6 +56,8 @@ class Context {
   // key, with the same poses, bit for bit.
   explicit Context(const SegmentTable& table);
   Context(const SegmentTable& table, Isa isa);
+  explicit Context(SegmentTable&&) = delete;  // (the context refers to it)
+  Context(SegmentTable&&, Isa) = delete;
   ~Context();
   Context(Context&&) noexcept;
   Context& operator=(Context&&) noexcept;

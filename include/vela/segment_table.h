@@ -37,6 +37,14 @@ class SegmentTable {
   // clip's codec, or naming the clip and the joint if a track is corrupt.
   explicit SegmentTable(const CompressedClip& clip);
   SegmentTable(const CompressedClip& clip, Variant variant);
+  // (A table refers to its clip: not to a temporary.)
+  explicit SegmentTable(CompressedClip&&) = delete;
+  SegmentTable(CompressedClip&&, Variant) = delete;
+
+  // What a table of `clip` for `variant` would hold, in bytes (what bytes() then says),
+  // counted without decoding: to decide whether to build one. Throws vela::Error if
+  // the clip is malformed.
+  static size_t bytes_for(const CompressedClip& clip, Variant variant);
   ~SegmentTable();
   SegmentTable(SegmentTable&&) noexcept;
   SegmentTable& operator=(SegmentTable&&) noexcept;

@@ -131,8 +131,8 @@ PlaybackTiming time_mode(const CompressedClip& clip, PlaybackMode mode, const Se
   return time_playback(clip, settings);
 }
 
-// The opt-in SegmentTable: the same bits at every source sample, its memory, and the
-// speed it buys on the default ISA.
+// The opt-in SegmentTable: the same bits at a time inside each source frame interval,
+// forward, its memory, and the speed it buys on the default ISA.
 void print_segment_table(const CompressedClip& clip, uint64_t file_bytes) {
   const SegmentTable table(clip);
   Context plain(clip), tabled(table);
@@ -147,7 +147,7 @@ void print_segment_table(const CompressedClip& clip, uint64_t file_bytes) {
   }
   std::printf(
       "\nfrom a SegmentTable (every segment decoded once; %zu B in memory, %.1fx the file): the "
-      "same bits at all %u source samples; %s, %s:\n",
+      "same bits inside each of the %u source frame intervals; %s, %s:\n",
       table.bytes(), double(table.bytes()) / double(file_bytes), clip.num_samples, isa_name(default_isa()),
       variant_name(clip.variant));
   for (const PlaybackMode mode : {PlaybackMode::sequential, PlaybackMode::random}) {

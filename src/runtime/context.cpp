@@ -95,40 +95,25 @@ inline void copy_row(const TableChannel& channel, const std::vector<float*>& lan
   const TableChannel::Track& t = channel.tracks[j];
   const uint32_t key = channel.key(t, frame);
   const float* row = channel.row(t, key);
-  switch (lanes.size()) {
-    case 9:  // slerp180, onlerp, nlerp
+  switch (lanes.size()) {  // (the widths of runtime/segment_table.cpp's rows)
+    case 9:                // slerp180, onlerp, nlerp
       copy_values<9>(lanes.data(), j, row);
       break;
     case 8:  // straightforward
       copy_values<8>(lanes.data(), j, row);
       break;
-    case 6:  // expmap, translations, scales
+    default:  // expmap, translations, scales
       copy_values<6>(lanes.data(), j, row);
-      break;
-    default:
-      for (size_t k = 0; k < lanes.size(); ++k) lanes[k][j] = row[k];
   }
   frame0[j] = int32_t(t.frames[key]);  // (below 2^24, or kOneSegment's)
   frame1[j] = int32_t(t.frames[key + 1]);
 }
 
 // The streams of a channel's rows' slots.
-std::vector<float*> slot_streams(const TableChannel& channel, const std::vector<float*>& streams) {
+template <size_t N>
+std::vector<float*> slot_streams(const TableChannel& channel, const std::array<float*, N>& streams) {
   std::vector<float*> out;
   for (uint8_t s : channel.slots) out.push_back(streams.at(s));
-  return out;
-}
-std::vector<float*> streams_of(const RotationStore& r) {
-  std::vector<float*> out(r.a, r.a + 4);
-  out.insert(out.end(), r.b, r.b + 4);
-  out.insert(out.end(), r.c, r.c + 3);
-  out.insert(out.end(), r.d, r.d + 3);
-  out.push_back(r.rate);
-  return out;
-}
-std::vector<float*> streams_of(const VectorStore& v) {
-  std::vector<float*> out(v.value, v.value + 3);
-  out.insert(out.end(), v.velocity, v.velocity + 3);
   return out;
 }
 
@@ -307,9 +292,13 @@ Context::Context(const SegmentTable& table) : Context(table, default_isa()) {}
 Context::Context(const SegmentTable& table, Isa isa) : Context(table.clip(), table.variant(), isa) {
   State& s = *state_;
   s.table = &table.rows();
-  s.rotation_slots = slot_streams(s.table->rotation, streams_of(s.rotation));
-  s.translation_slots = slot_streams(s.table->translation, streams_of(s.translation));
-  s.scale_slots = slot_streams(s.table->scale, streams_of(s.scale));
+  s.rotation_slots = slot_streams(s.table->rotation, lane_streams(s.rotation));
+  s.translation_slots = slot_streams(s.table->translation, lane_streams(s.translation));
+  s.scale_slots = slot_streams(s.table->scale, lane_streams(s.scale));
+  for (const auto* slots : {&s.rotation_slots, &s.translation_slots, &s.scale_slots})
+    if (slots->size() != 9 && slots->size() != 8 && slots->size() != 6)  // what copy_row unrolls
+      throw Error("segment table rows of " + std::to_string(slots->size()) +
+                  " values: not a layout of this build");
 }
 
 Context::~Context() = default;

@@ -2,6 +2,7 @@
 // Context's refresh uses, and kept as the lane values that refresh would write.
 #include "vela/segment_table.h"
 
+#include <array>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -16,49 +17,50 @@ namespace {
 
 using runtime::TableChannel;
 
-// The streams `variant`'s kernel reads (simd/kernels_impl.h), in RotationStore order:
-// a 0–3, b 4–7, c 8–10, d 11–13, rate 14.
+// The streams `variant`'s kernel reads (simd/kernels_impl.h).
 std::vector<uint8_t> rotation_slots(Variant variant) {
+  using runtime::kSlotA, runtime::kSlotB, runtime::kSlotC, runtime::kSlotD, runtime::kSlotRate;
   switch (variant) {
-    case Variant::straightforward:  // q ⊗ (axis·sin h, cos h)
-      return {0, 1, 2, 3, 8, 9, 10, 14};
-    case Variant::slerp180_sincos:  // cos h·q + sin h·e
+    case Variant::straightforward:  // q ⊗ (axis·sin h, cos h): q, axis, rate
+      return {kSlotA, kSlotA + 1, kSlotA + 2, kSlotA + 3, kSlotC, kSlotC + 1, kSlotC + 2, kSlotRate};
+    case Variant::slerp180_sincos:  // cos h·q + sin h·e: q, e, rate
     case Variant::slerp180_poly5:
     case Variant::slerp180_poly7:
     case Variant::onlerp:
     case Variant::nlerp:  // nlerp(q0, q1, rate·u)
-      return {0, 1, 2, 3, 4, 5, 6, 7, 14};
+      return {kSlotA,     kSlotA + 1, kSlotA + 2, kSlotA + 3, kSlotB,
+              kSlotB + 1, kSlotB + 2, kSlotB + 3, kSlotRate};
     case Variant::expmap_poly:  // exp(v0 + u·delta)
     case Variant::expmap_sincos:
-      return {8, 9, 10, 11, 12, 13};
+      return {kSlotC, kSlotC + 1, kSlotC + 2, kSlotD, kSlotD + 1, kSlotD + 2};
   }
   throw Error("segment table: unknown decoder variant " + std::to_string(int(variant)));
 }
 
+// Translations and scales: value and velocity, every stream (runtime::lane_streams).
+constexpr std::array<uint8_t, runtime::kVectorLaneStreams> kVectorSlots = {0, 1, 2, 3, 4, 5};
+
 // One lane of each stream, written as a Context's lane would be, then read back as a
 // row of the channel (its frames checked against the track's).
 struct RotationLane {
-  float lanes[runtime::kRotationLaneStreams] = {};
+  float a[4] = {}, b[4] = {}, c[3] = {}, d[3] = {}, rate = 0;
   int32_t frame0 = 0, frame1 = 0;
   runtime::RotationStore store() {
     runtime::RotationStore r{};
-    for (int c = 0; c < 4; ++c) r.a[c] = lanes + c;
-    for (int c = 0; c < 4; ++c) r.b[c] = lanes + 4 + c;
-    for (int c = 0; c < 3; ++c) r.c[c] = lanes + 8 + c;
-    for (int c = 0; c < 3; ++c) r.d[c] = lanes + 11 + c;
-    r.rate = lanes + 14;
+    for (int i = 0; i < 4; ++i) r.a[i] = a + i, r.b[i] = b + i;
+    for (int i = 0; i < 3; ++i) r.c[i] = c + i, r.d[i] = d + i;
+    r.rate = &rate;
     r.frame0 = &frame0;
     r.frame1 = &frame1;
     return r;
   }
 };
 struct VectorLane {
-  float lanes[runtime::kVectorLaneStreams] = {};
+  float value[3] = {}, velocity[3] = {};
   int32_t frame0 = 0, frame1 = 0;
   runtime::VectorStore store() {
     runtime::VectorStore v{};
-    for (int c = 0; c < 3; ++c) v.value[c] = lanes + c;
-    for (int c = 0; c < 3; ++c) v.velocity[c] = lanes + 3 + c;
+    for (int i = 0; i < 3; ++i) v.value[i] = value + i, v.velocity[i] = velocity + i;
     v.frame0 = &frame0;
     v.frame1 = &frame1;
     return v;
@@ -72,16 +74,18 @@ std::span<const uint32_t> key_frames(const codec::TrackView& view) {
                                                  : std::span<const uint32_t>(TableChannel::kOneSegment);
 }
 
-// (Throws if the lane's frames are not the track's: what the table does not store.)
-template <class Lane>
-void append_row(TableChannel& channel, const Lane& lane, const codec::TrackView& view, uint32_t key) {
+// Appends the row `store` (one lane, written for segment `key`) holds. Throws if the
+// lane's frames are not the track's: what the table does not store.
+template <class Store>
+void append_row(TableChannel& channel, const Store& store, const codec::TrackView& view, uint32_t key) {
   const std::span<const uint32_t> frames = key_frames(view);  // (as Context's copy_row writes them)
   const int32_t frame0 = int32_t(frames[key]), frame1 = int32_t(frames[key + 1]);
-  if (lane.frame0 != frame0 || lane.frame1 != frame1)
-    throw Error("segment " + std::to_string(key) + " spans frames " + std::to_string(lane.frame0) + "–" +
-                std::to_string(lane.frame1) + ", not its keys' " + std::to_string(frame0) + "–" +
+  if (*store.frame0 != frame0 || *store.frame1 != frame1)
+    throw Error("segment " + std::to_string(key) + " spans frames " + std::to_string(*store.frame0) + "–" +
+                std::to_string(*store.frame1) + ", not its keys' " + std::to_string(frame0) + "–" +
                 std::to_string(frame1));
-  for (uint8_t s : channel.slots) channel.values.push_back(lane.lanes[s]);
+  const auto streams = runtime::lane_streams(store);
+  for (uint8_t s : channel.slots) channel.values.push_back(streams[s][0]);
 }
 
 // Segments of a track: one per key but the last; a constant or bind track has one
@@ -99,7 +103,7 @@ void add_rotation_track(TableChannel& channel, Codec codec, const codec::TrackVi
     for (uint32_t key = 0; key < segments_of(view); ++key) {
       codec::move_cursor(view, key, cursor);
       runtime::write_chained_rotation(store, 0, view, *cursor);
-      append_row(channel, lane, view, key);
+      append_row(channel, store, view, key);
     }
     return;
   }
@@ -107,7 +111,7 @@ void add_rotation_track(TableChannel& channel, Codec codec, const codec::TrackVi
   for (uint32_t key = 0; key < segments_of(view); ++key) {
     runtime::fetch_rotation(view, bind, view.frames.empty() ? 0 : view.frames[key], cache);
     runtime::write_rotation(store, codec, 0, cache.segment);
-    append_row(channel, lane, view, key);
+    append_row(channel, store, view, key);
   }
 }
 
@@ -120,29 +124,58 @@ void add_vector_track(TableChannel& channel, const codec::TrackView& view, const
   for (uint32_t key = 0; key < segments_of(view); ++key) {
     runtime::fetch_vector(view, bind, view.frames.empty() ? 0 : view.frames[key], cache);
     runtime::write_vector(store, 0, cache.segment);
-    append_row(channel, lane, view, key);
+    append_row(channel, store, view, key);
   }
 }
 
-// Joint j's track, its rows just added from `first_row` on: its key frames and, if
-// its keys are dense, where its keys by frame start (each frame's the key of the
-// segment a Context's refresh would decode).
+// Whether a track gets the key of each frame (its keys are dense), else is searched.
+// (A clip of one sample is sampled at frame 0 only: searched.)
+bool keys_by_frame(const codec::TrackView& view, uint32_t samples) {
+  const uint64_t segments = segments_of(view);
+  return segments > 1 && samples >= 2 && uint64_t(samples - 1) <= TableChannel::kMaxFramesPerRow * segments;
+}
+
+// What a channel of the table holds, counted before it is built (to reserve it, and
+// for SegmentTable::bytes_for).
+struct ChannelSize {
+  uint64_t rows = 0, keys_by_frame = 0;
+};
+ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t samples) {
+  ChannelSize size;
+  for (const codec::TrackView& view : views) {
+    size.rows += segments_of(view);
+    if (keys_by_frame(view, samples)) size.keys_by_frame += samples - 1;
+  }
+  return size;
+}
+
+// Joint j's track, its rows added from `first_row` on: its key frames and, if its
+// keys are dense, where its keys by frame start: each frame's the key of the segment
+// holding it, as codec::segment_key finds it (one pass: the frames increase).
 TableChannel::Track track_rows(TableChannel& channel, uint32_t first_row, const codec::TrackView& view,
                                uint32_t samples) {
   TableChannel::Track t{first_row, TableChannel::kSearch, key_frames(view)};
-  const uint64_t rows = channel.rows() - first_row;
-  if (rows <= 1 || uint64_t(samples - 1) > TableChannel::kMaxFramesPerRow * rows) return t;
-  if (channel.key_at_frame.size() + samples >= TableChannel::kSearch)
-    throw Error("more frames than a segment table can index (2^32)");
+  if (!keys_by_frame(view, samples)) return t;
   t.frame_keys = uint32_t(channel.key_at_frame.size());
-  for (uint32_t frame = 0; frame + 1 < samples; ++frame)
-    channel.key_at_frame.push_back(codec::segment_key(view.frames, frame));
+  const std::span<const uint32_t> frames = view.frames;
+  uint32_t key = 0;
+  for (uint32_t frame = 0; frame + 1 < samples; ++frame) {
+    while (size_t(key) + 2 < frames.size() && frames[key + 1] <= frame) ++key;
+    channel.key_at_frame.push_back(key);
+  }
   return t;
 }
 
 template <class AddTrack>
 void add_channel(TableChannel& channel, const CompressedClip& clip, const char* kind,
                  const std::vector<codec::TrackView>& views, AddTrack add_track) {
+  const ChannelSize size = channel_size(views, clip.num_samples);
+  if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch)
+    throw Error("segment table of clip '" + clip.name + "': more " + kind + " segments or frames than it " +
+                "can index (2^32)");
+  channel.values.reserve(size.rows * channel.width());  // (exactly: bytes_for is what it holds)
+  channel.key_at_frame.reserve(size.keys_by_frame);
+  channel.tracks.reserve(views.size());
   for (size_t j = 0; j < views.size(); ++j) {
     const uint32_t first_row = uint32_t(channel.rows());
     try {
@@ -153,8 +186,22 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
                   ": " + e.what());
     }
   }
-  channel.values.shrink_to_fit();
-  channel.key_at_frame.shrink_to_fit();
+}
+
+// The bytes a table with these channel sizes holds (SegmentTable::bytes).
+size_t table_bytes(const std::array<ChannelSize, 3>& sizes, const std::array<size_t, 3>& widths,
+                   size_t joints) {
+  size_t bytes = sizeof(SegmentTable::Rows);
+  for (size_t c = 0; c < 3; ++c)
+    bytes += sizes[c].rows * widths[c] * sizeof(float) + sizes[c].keys_by_frame * sizeof(uint32_t) +
+             joints * sizeof(TableChannel::Track) + widths[c];
+  return bytes;
+}
+
+void check_variant(const CompressedClip& clip, Variant variant) {
+  if (!variant_supports(clip.codec, variant))
+    throw Error("segment table of clip '" + clip.name + "': decoder variant '" + variant_name(variant) +
+                "' cannot play the " + codec_name(clip.codec) + " codec");
 }
 
 }  // namespace
@@ -162,15 +209,13 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
 SegmentTable::SegmentTable(const CompressedClip& clip) : SegmentTable(clip, clip.variant) {}
 
 SegmentTable::SegmentTable(const CompressedClip& clip, Variant variant) : rows_(std::make_unique<Rows>()) {
-  if (!variant_supports(clip.codec, variant))
-    throw Error("segment table of clip '" + clip.name + "': decoder variant '" + variant_name(variant) +
-                "' cannot play the " + codec_name(clip.codec) + " codec");
+  check_variant(clip, variant);
   const runtime::TrackViews views = runtime::validated_track_views(clip);  // throws on a malformed clip
   Rows& r = *rows_;
   r.clip = &clip;
   r.variant = variant;
   r.rotation.slots = rotation_slots(variant);
-  r.translation.slots = r.scale.slots = {0, 1, 2, 3, 4, 5};
+  r.translation.slots = r.scale.slots = std::vector<uint8_t>(kVectorSlots.begin(), kVectorSlots.end());
   const std::vector<Transformd>& bind = clip.skeleton.bind_pose;
   add_channel(r.rotation, clip, "rotation", views.rotation, [&](size_t j) {
     add_rotation_track(r.rotation, clip.codec, views.rotation[j], bind[j].rotation);
@@ -189,6 +234,15 @@ const SegmentTable::Rows& SegmentTable::rows() const {
   if (!rows_) throw Error("SegmentTable: used after it was moved from");
   return *rows_;
 }
+size_t SegmentTable::bytes_for(const CompressedClip& clip, Variant variant) {
+  check_variant(clip, variant);
+  const runtime::TrackViews views = runtime::validated_track_views(clip);  // throws on a malformed clip
+  const uint32_t n = clip.num_samples;
+  return table_bytes(
+      {channel_size(views.rotation, n), channel_size(views.translation, n), channel_size(views.scale, n)},
+      {rotation_slots(variant).size(), kVectorSlots.size(), kVectorSlots.size()}, views.rotation.size());
+}
+
 const CompressedClip& SegmentTable::clip() const { return *rows().clip; }
 Variant SegmentTable::variant() const { return rows().variant; }
 size_t SegmentTable::segments() const {
@@ -199,7 +253,7 @@ size_t SegmentTable::bytes() const {
   const Rows& r = rows();
   size_t bytes = sizeof(Rows);
   for (const runtime::TableChannel* c : {&r.rotation, &r.translation, &r.scale})
-    bytes += c->values.capacity() * 4 + c->key_at_frame.capacity() * 4 +
+    bytes += c->values.capacity() * sizeof(float) + c->key_at_frame.capacity() * sizeof(uint32_t) +
              c->tracks.capacity() * sizeof(runtime::TableChannel::Track) + c->slots.capacity();
   return bytes;
 }

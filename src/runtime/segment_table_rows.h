@@ -1,12 +1,14 @@
 // Internal: what a SegmentTable holds, as a Context copies it into its lanes.
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <span>
 #include <vector>
 
 #include "codec/track_view.h"
+#include "runtime/context_state.h"
 #include "vela/segment_table.h"
 
 namespace vela {
@@ -17,6 +19,15 @@ namespace runtime {
 // row's slot can name the stream it goes to. (The frames come from the track.)
 inline constexpr size_t kRotationLaneStreams = 15;
 inline constexpr size_t kVectorLaneStreams = 6;
+enum RotationSlot : uint8_t { kSlotA = 0, kSlotB = 4, kSlotC = 8, kSlotD = 11, kSlotRate = 14 };
+
+inline std::array<float*, kRotationLaneStreams> lane_streams(const RotationStore& r) {
+  return {r.a[0], r.a[1], r.a[2], r.a[3], r.b[0], r.b[1], r.b[2], r.b[3],
+          r.c[0], r.c[1], r.c[2], r.d[0], r.d[1], r.d[2], r.rate};
+}
+inline std::array<float*, kVectorLaneStreams> lane_streams(const VectorStore& v) {
+  return {v.value[0], v.value[1], v.value[2], v.velocity[0], v.velocity[1], v.velocity[2]};
+}
 
 // One channel (rotations, translations or scales) of a clip: each track's segments,
 // one row each, joint after joint. A row is `slots.size()` floats, the lane values of
