@@ -16,6 +16,7 @@
 #include "runtime/seek_index_tracks.h"
 #include "runtime/segment_fetch.h"
 #include "runtime_test_clips.h"
+#include "same_poses.h"
 #include "vela/compress.h"
 #include "vela/error.h"
 #include "vela/playback_timing.h"
@@ -26,23 +27,10 @@
 namespace vela {
 namespace {
 
+using testing::access_pattern;
+using testing::same_bits;
+
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
-
-bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
-}
-
-// Forward at 60 Hz over the loop's end, backward, and random jumps.
-std::vector<double> access_pattern(const CompressedClip& clip, uint32_t seed) {
-  std::vector<double> times;
-  const double d = clip.duration();
-  for (double t = 0.8 * d; t < 1.2 * d; t += 1.0 / 60) times.push_back(t < d ? t : t - d);
-  for (double t = d; t > 0; t -= 2.7 / clip.sample_rate) times.push_back(t);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> any(0.0, d);
-  for (int i = 0; i < 150; ++i) times.push_back(any(rng));
-  return times;
-}
 
 // Every supported ISA: a context with an index of `every` keys and one without
 // sample every time of the pattern to the same bits.
@@ -202,26 +190,11 @@ TEST(SeekIndex, OneIndexServesACrowdOnTwoThreads) {
   const SeekIndex index(clip);
   constexpr size_t kInstances = 24;
   std::vector<Context> indexed, plain;
-  std::vector<std::vector<Transformf>> a(kInstances, std::vector<Transformf>(clip.num_joints()));
-  std::vector<std::vector<Transformf>> b = a;
   for (size_t i = 0; i < kInstances; ++i) {
     indexed.emplace_back(clip, default_variant(clip.codec), best_isa(), &index);
     plain.emplace_back(clip, default_variant(clip.codec), best_isa());
   }
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> any(0.0, clip.duration());
-  for (int round = 0; round < 20; ++round) {
-    std::vector<Instance> with, without;
-    for (size_t i = 0; i < kInstances; ++i) {
-      const double t = any(rng);
-      with.push_back({&indexed[i], t, a[i]});
-      without.push_back({&plain[i], t, b[i]});
-    }
-    sample_batch(with, 2);
-    sample_batch(without, 1);
-    for (size_t i = 0; i < kInstances; ++i)
-      ASSERT_TRUE(same_bits(a[i], b[i])) << "round " << round << " " << i;
-  }
+  testing::expect_crowds_alike(indexed, plain, clip);
 }
 
 TEST(SeekIndex, AMovedIndexKeepsWorkingAndTheMovedFromOneThrows) {

@@ -16,6 +16,7 @@
 #include "runtime/segment_fetch.h"
 #include "runtime/segment_table_rows.h"
 #include "runtime_test_clips.h"
+#include "same_poses.h"
 #include "vela/compress.h"
 #include "vela/error.h"
 #include "vela/playback_timing.h"
@@ -28,12 +29,11 @@
 namespace vela {
 namespace {
 
+using testing::access_pattern;
+using testing::same_bits;
+
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
 constexpr Codec kCodecs[] = {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe};
-
-bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
-}
 
 // Every stream the variant reads, of every joint's lanes, and the frames hold the
 // same bits: the poses could agree while a lane's frames differ (refreshed on every
@@ -57,19 +57,6 @@ std::vector<Variant> variants_of(Codec codec) {
   for (int v = 0; v <= int(Variant::nlerp); ++v)
     if (variant_supports(codec, Variant(v))) out.push_back(Variant(v));
   return out;
-}
-
-// Forward at 60 Hz over the loop's end, backward, random jumps, and past both ends.
-std::vector<double> access_pattern(const CompressedClip& clip, uint32_t seed) {
-  std::vector<double> times;
-  const double d = clip.duration();
-  for (double t = 0.8 * d; t < 1.2 * d; t += 1.0 / 60) times.push_back(t < d ? t : t - d);
-  for (double t = d; t > 0; t -= 2.7 / clip.sample_rate) times.push_back(t);
-  std::mt19937 rng(seed);
-  std::uniform_real_distribution<double> any(0.0, d);
-  for (int i = 0; i < 150; ++i) times.push_back(any(rng));
-  times.insert(times.end(), {-1.0, 0.0, d, d + 5});
-  return times;
 }
 
 // Every supported ISA × `variants`: a context playing from the table and one decoding
@@ -252,26 +239,11 @@ TEST(SegmentTable, OneTableServesACrowdOnTwoThreads) {
   const SegmentTable table(clip);
   constexpr size_t kInstances = 24;
   std::vector<Context> tabled, plain;
-  std::vector<std::vector<Transformf>> a(kInstances, std::vector<Transformf>(clip.num_joints()));
-  std::vector<std::vector<Transformf>> b = a;
   for (size_t i = 0; i < kInstances; ++i) {
     tabled.emplace_back(table, best_isa());
     plain.emplace_back(clip, default_variant(clip.codec), best_isa());
   }
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> any(0.0, clip.duration());
-  for (int round = 0; round < 20; ++round) {
-    std::vector<Instance> with, without;
-    for (size_t i = 0; i < kInstances; ++i) {
-      const double t = any(rng);
-      with.push_back({&tabled[i], t, a[i]});
-      without.push_back({&plain[i], t, b[i]});
-    }
-    sample_batch(with, 2);
-    sample_batch(without, 1);
-    for (size_t i = 0; i < kInstances; ++i)
-      ASSERT_TRUE(same_bits(a[i], b[i])) << "round " << round << " " << i;
-  }
+  testing::expect_crowds_alike(tabled, plain, clip);
 }
 
 TEST(SegmentTable, AMovedTableKeepsWorkingAndTheMovedFromOneThrows) {

@@ -1,0 +1,55 @@
+// Shared by the tests that compare two ways of playing a clip bit for bit (a
+// SeekIndex, a SegmentTable against plain decoding): the comparison, the times, and
+// a crowd sampled on two threads against one thread.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+#include <vector>
+
+#include "vela/runtime.h"
+
+namespace vela::testing {
+
+inline bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
+}
+
+// Forward at 60 Hz over the loop's end, backward, random jumps, and past both ends.
+inline std::vector<double> access_pattern(const CompressedClip& clip, uint32_t seed) {
+  std::vector<double> times;
+  const double d = clip.duration();
+  for (double t = 0.8 * d; t < 1.2 * d; t += 1.0 / 60) times.push_back(t < d ? t : t - d);
+  for (double t = d; t > 0; t -= 2.7 / clip.sample_rate) times.push_back(t);
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> any(0.0, d);
+  for (int i = 0; i < 150; ++i) times.push_back(any(rng));
+  times.insert(times.end(), {-1.0, 0.0, d, d + 5});
+  return times;
+}
+
+// Instance i of `with` (sample_batch on two threads) and of `without` (one thread),
+// both of `clip`, sampled at the same random times for 20 rounds: the same bits.
+inline void expect_crowds_alike(std::vector<Context>& with, std::vector<Context>& without,
+                                const CompressedClip& clip) {
+  ASSERT_EQ(with.size(), without.size());
+  const size_t n = with.size();
+  std::vector<std::vector<Transformf>> a(n, std::vector<Transformf>(clip.num_joints())), b = a;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> any(0.0, clip.duration());
+  for (int round = 0; round < 20; ++round) {
+    std::vector<Instance> x, y;
+    for (size_t i = 0; i < n; ++i) {
+      const double t = any(rng);
+      x.push_back({&with[i], t, a[i]});
+      y.push_back({&without[i], t, b[i]});
+    }
+    sample_batch(x, 2);
+    sample_batch(y, 1);
+    for (size_t i = 0; i < n; ++i) ASSERT_TRUE(same_bits(a[i], b[i])) << "round " << round << " " << i;
+  }
+}
+
+}  // namespace vela::testing
