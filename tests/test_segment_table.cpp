@@ -73,6 +73,9 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
       Context tabled(table, isa);
       Context plain(clip, variant, isa);
       ASSERT_EQ(tabled.state().table, &table.rows()) << where;  // (the table in use, not ignored)
+      ASSERT_TRUE(tabled.state().views.rotation.empty() && tabled.state().rotation_caches.empty() &&
+                  !tabled.state().crossings)
+          << where;  // (and nothing kept for decoding)
       for (const double t : times) {
         sample(tabled, t, with);
         sample(plain, t, without);

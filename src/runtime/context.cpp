@@ -61,7 +61,7 @@ void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame
     for (size_t k = 0; k < found; ++k)
       if (s.stale_lanes[k] < s.joints) load(s.stale_lanes[k]);
   } catch (...) {
-    s.crossings->abandon();  // (what was queued stays stale, its cursors hold their keys)
+    if (s.crossings) s.crossings->abandon();  // (what was queued stays stale, its cursors hold their keys)
     throw;
   }
   finish();
@@ -299,6 +299,17 @@ Context::Context(const SegmentTable& table, Isa isa) : Context(table.clip(), tab
     if (slots->size() != 9 && slots->size() != 8 && slots->size() != 6)  // what copy_row unrolls
       throw Error("segment table rows of " + std::to_string(slots->size()) +
                   " values: not a layout of this build");
+  // Nothing is decoded: no track views, segment caches, cursors or crossing queue
+  // (most of a decoding context's memory, ~38 of ~47 KB for 44 joints: a crowd's
+  // instances stay small).
+  s.views = TrackViews{};
+  s.rotation_caches = {};
+  s.translation_caches = {};
+  s.scale_caches = {};
+  s.rotation_chains = {};
+  s.translation_chains = {};
+  s.scale_chains = {};
+  s.crossings.reset();
 }
 
 Context::~Context() = default;
