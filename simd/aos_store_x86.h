@@ -29,7 +29,7 @@ struct AosStore {
 };
 
 template <class A>
-inline void AosStore<A>::store4(float* out, __m128 v0, __m128 v1, __m128 v2, __m128 v3, __m128 v4, __m128 v5,
+[[gnu::always_inline]] inline void AosStore<A>::store4(float* out, __m128 v0, __m128 v1, __m128 v2, __m128 v3, __m128 v4, __m128 v5,
                                 __m128 v6, __m128 v7, __m128 v8, __m128 v9) {
   _MM_TRANSPOSE4_PS(v0, v1, v2, v3);               // now v_l = rotation of joint l
   _MM_TRANSPOSE4_PS(v4, v5, v6, v7);               // now v_(4+l) = translation and scale x of joint l
@@ -50,7 +50,7 @@ inline void AosStore<A>::store4(float* out, __m128 v0, __m128 v1, __m128 v2, __m
 
 #if defined(__AVX__)
 template <class A>
-inline void AosStore<A>::store8(float* out, const __m256 (&v)[10]) {
+[[gnu::always_inline]] inline void AosStore<A>::store8(float* out, const __m256 (&v)[10]) {
   // 8×8 transpose of components 0…7: unpack pairs, shuffle quads, swap 128-bit halves.
   __m256 t[8], s[8];
   for (int k = 0; k < 4; ++k) {

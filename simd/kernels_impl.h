@@ -38,7 +38,7 @@ struct Vec3b {
 
 // Σ c[k]·x^k by Horner's rule.
 template <class O, size_t N>
-inline typename O::F horner(const typename O::F& x, const float (&c)[N]) {
+[[gnu::always_inline]] inline typename O::F horner(const typename O::F& x, const float (&c)[N]) {
   using F = typename O::F;
   F r = O::splat(c[N - 1]);
   for (size_t k = N - 1; k-- > 0;) r = O::fma(r, x, O::splat(c[k]));
@@ -47,14 +47,14 @@ inline typename O::F horner(const typename O::F& x, const float (&c)[N]) {
 
 // Odd sine polynomial x·P(x²).
 template <class O, size_t N>
-inline typename O::F sine_poly(const typename O::F& x, const float (&c)[N]) {
+[[gnu::always_inline]] inline typename O::F sine_poly(const typename O::F& x, const float (&c)[N]) {
   return x * horner<O>(x * x, c);
 }
 
 // Weights (wq, we) of pose = wq·q + we·e, e = q ⊗ (axis, 0): cos(h) and sin(h) or
 // an approximation with the same ratio.
 template <class O, Variant V>
-inline void slerp180_weights(const typename O::F& h, typename O::F& wq, typename O::F& we) {
+[[gnu::always_inline]] inline void slerp180_weights(const typename O::F& h, typename O::F& wq, typename O::F& we) {
   using F = typename O::F;
   if constexpr (V == Variant::slerp180_sincos) {
     O::sincos(h, we, wq);
@@ -89,7 +89,7 @@ inline void slerp180_weights(const typename O::F& h, typename O::F& wq, typename
 
 // Velocity codecs: the key pose q advanced by the half-angle h = rate·u about axis.
 template <class O, Variant V>
-inline Quat4<O> velocity_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> velocity_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
   using F = typename O::F;
   const F qx = O::load(s.a[0] + i), qy = O::load(s.a[1] + i), qz = O::load(s.a[2] + i),
           qw = O::load(s.a[3] + i);
@@ -110,7 +110,7 @@ inline Quat4<O> velocity_rotation(const RotationStreams& s, size_t i, const type
 
 // Exp-map codec: exp(v0 + u·delta).
 template <class O, Variant V>
-inline Quat4<O> expmap_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> expmap_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
   using F = typename O::F;
   const F vx = O::fma(u, O::load(s.d[0] + i), O::load(s.c[0] + i));
   const F vy = O::fma(u, O::load(s.d[1] + i), O::load(s.c[1] + i));
@@ -137,7 +137,7 @@ inline Quat4<O> expmap_rotation(const RotationStreams& s, size_t i, const typena
 
 // Keyframe codec: nlerp(q0, q1, u/len).
 template <class O>
-inline Quat4<O> keyframe_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> keyframe_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
   using F = typename O::F;
   const F t = u * O::load(s.rate + i);
   F r[4];
@@ -151,7 +151,7 @@ inline Quat4<O> keyframe_rotation(const RotationStreams& s, size_t i, const type
 }
 
 template <class O, Variant V>
-inline Quat4<O> evaluate_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> evaluate_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
   if constexpr (V == Variant::expmap_poly || V == Variant::expmap_sincos) {
     return expmap_rotation<O, V>(s, i, u);
   } else if constexpr (V == Variant::nlerp) {
@@ -161,22 +161,26 @@ inline Quat4<O> evaluate_rotation(const RotationStreams& s, size_t i, const type
   }
 }
 
-// Translations and scales: value + u·velocity (constant channels: value only).
-template <class O>
-inline Vec3b<O> evaluate_vector(const VectorStreams& s, size_t i, int32_t frame, const typename O::F& frac) {
+// Translations and scales: value + u·velocity (constant channels: value only, known
+// before the loop: no branch in it).
+template <class O, bool kAnimated>
+[[gnu::always_inline]] inline Vec3b<O> evaluate_vector(const VectorStreams& s, size_t i, int32_t frame, const typename O::F& frac) {
   using F = typename O::F;
   const F x = O::load(s.value[0] + i), y = O::load(s.value[1] + i), z = O::load(s.value[2] + i);
-  if (!s.animated) return {x, y, z};
-  const F u = O::frame_u(s.frame0 + i, frame, frac);
-  return {O::fma(u, O::load(s.velocity[0] + i), x), O::fma(u, O::load(s.velocity[1] + i), y),
-          O::fma(u, O::load(s.velocity[2] + i), z)};
+  if constexpr (!kAnimated) {
+    return {x, y, z};
+  } else {
+    const F u = O::frame_u(s.frame0 + i, frame, frac);
+    return {O::fma(u, O::load(s.velocity[0] + i), x), O::fma(u, O::load(s.velocity[1] + i), y),
+            O::fma(u, O::load(s.velocity[2] + i), z)};
+  }
 }
 
 // Writes `lanes` joints starting at joint i: whole vectors (or, for AoS, a transpose
 // in registers) where the block is full; the last, partial block goes through a
 // stack buffer (never past `count`).
 template <class O, bool kAos>
-inline void store_block(const SampleArgs& a, size_t i, size_t lanes, const typename O::F (&v)[10]) {
+[[gnu::always_inline]] inline void store_block(const SampleArgs& a, size_t i, size_t lanes, const typename O::F (&v)[10]) {
   constexpr size_t W = O::width;
   if constexpr (kAos) {
     float* out = a.aos + i * 10;
@@ -196,24 +200,35 @@ inline void store_block(const SampleArgs& a, size_t i, size_t lanes, const typen
   }
 }
 
+// Every joint of `a`, W at a time (the last, partial block through a buffer).
+template <class O, Variant V, bool kAos, bool kTranslations, bool kScales>
+void sample_blocks(const SampleArgs& a) {
+  using F = typename O::F;
+  constexpr size_t W = O::width;
+  const F frac = O::splat(a.frac);
+  for (size_t i = 0; i < a.count; i += W) {
+    const F u = O::frame_u(a.rotation.frame0 + i, a.frame, frac);
+    const Quat4<O> r = evaluate_rotation<O, V>(a.rotation, i, u);
+    const Vec3b<O> t = evaluate_vector<O, kTranslations>(a.translation, i, a.frame, frac);
+    const Vec3b<O> s = evaluate_vector<O, kScales>(a.scale, i, a.frame, frac);
+    const F values[10] = {r.x, r.y, r.z, r.w, t.x, t.y, t.z, s.x, s.y, s.z};
+    const size_t left = a.count - i;
+    store_block<O, kAos>(a, i, left < W ? left : W, values);
+  }
+}
+
 }  // namespace impl
 
 template <class Tag>
 template <Variant V, bool kAos>
 void Kernels<Tag>::sample(const SampleArgs& a) {
   using O = typename OpsFor<Tag>::type;
-  using F = typename O::F;
-  constexpr size_t W = O::width;
-  const F frac = O::splat(a.frac);
-  for (size_t i = 0; i < a.count; i += W) {
-    const F u = O::frame_u(a.rotation.frame0 + i, a.frame, frac);
-    const impl::Quat4<O> r = impl::evaluate_rotation<O, V>(a.rotation, i, u);
-    const impl::Vec3b<O> t = impl::evaluate_vector<O>(a.translation, i, a.frame, frac);
-    const impl::Vec3b<O> s = impl::evaluate_vector<O>(a.scale, i, a.frame, frac);
-    const F values[10] = {r.x, r.y, r.z, r.w, t.x, t.y, t.z, s.x, s.y, s.z};
-    const size_t left = a.count - i;
-    impl::store_block<O, kAos>(a, i, left < W ? left : W, values);
-  }
+  // Whether translations and scales move is the clip's, fixed for the whole loop.
+  if (a.translation.animated)
+    return a.scale.animated ? impl::sample_blocks<O, V, kAos, true, true>(a)
+                            : impl::sample_blocks<O, V, kAos, true, false>(a);
+  return a.scale.animated ? impl::sample_blocks<O, V, kAos, false, true>(a)
+                          : impl::sample_blocks<O, V, kAos, false, false>(a);
 }
 
 template <class Tag>

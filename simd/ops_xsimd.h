@@ -119,7 +119,7 @@ struct XsimdOps {
     if constexpr (width == 4) return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(bits)));
   }
   // One full block of `width` joints as packed Transformf, transposed in registers.
-  static void store_transforms(float* out, const F (&v)[10]) {
+  [[gnu::always_inline]] static void store_transforms(float* out, const F (&v)[10]) {
 #if defined(__AVX512F__)
     if constexpr (width == 16) {
       __m256 lo[10], hi[10];

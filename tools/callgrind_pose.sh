@@ -63,7 +63,7 @@ for count, name in rows:
         groups["kernel find_stale + frame_window"] += count
     elif "::cross_chained_keys" in name or "simd::impl::cross_lanes" in name:
         groups["kernel cross_chained_keys (batched chain steps)"] += count
-    elif "simd::Kernels<" in name:
+    elif "simd::Kernels<" in name or "simd::impl::sample_blocks<" in name:
         groups["kernel sample (all joints)"] += count
     elif "Context::State::prepare" in name:
         groups["Context::State::prepare"] += count
