@@ -117,6 +117,98 @@ std::vector<float*> slot_streams(const TableChannel& channel, const std::array<f
   return out;
 }
 
+// One aligned pool for every stream of s.padded lanes (padding lanes: identity).
+void allocate_streams(Context::State& s) {
+  const size_t stride = stream_stride(s.padded);
+  s.pool = allocate_aligned(stride * kStreams);
+  std::memset(s.pool.get(), 0, stride * kStreams);
+  size_t next = 0;
+  const auto floats = [&] { return reinterpret_cast<float*>(s.pool.get() + stride * next++); };
+  const auto ints = [&] { return reinterpret_cast<int32_t*>(s.pool.get() + stride * next++); };
+  RotationStore& r = s.rotation;
+  for (float*& p : r.a) p = floats();
+  for (float*& p : r.b) p = floats();
+  for (float*& p : r.c) p = floats();
+  for (float*& p : r.d) p = floats();
+  r.rate = floats();
+  r.frame0 = ints();
+  r.frame1 = ints();
+  for (VectorStore* v : {&s.translation, &s.scale}) {
+    for (float*& p : v->value) p = floats();
+    for (float*& p : v->velocity) p = floats();
+    v->frame0 = ints();
+    v->frame1 = ints();
+  }
+  fill(r.a[3], s.padded, 1.0f);  // padding lanes: identity rotations
+  fill(s.scale.value[0], s.padded, 1.0f);
+  fill(s.scale.value[1], s.padded, 1.0f);
+  fill(s.scale.value[2], s.padded, 1.0f);
+  s.stale_lanes.resize(s.padded);
+}
+
+// The streams as the kernels read them.
+void bind_kernel_args(Context::State& s, const CompressedClip& clip) {
+  const RotationStore& r = s.rotation;
+  simd::SampleArgs& a = s.args;
+  for (int c = 0; c < 4; ++c) {
+    a.rotation.a[c] = r.a[c];
+    a.rotation.b[c] = r.b[c];
+  }
+  for (int c = 0; c < 3; ++c) {
+    a.rotation.c[c] = r.c[c];
+    a.rotation.d[c] = r.d[c];
+  }
+  a.rotation.rate = r.rate;
+  a.rotation.frame0 = r.frame0;
+  const auto bind = [](simd::VectorStreams& out, const VectorStore& v, bool animated) {
+    for (int c = 0; c < 3; ++c) {
+      out.value[c] = v.value[c];
+      out.velocity[c] = v.velocity[c];
+    }
+    out.frame0 = v.frame0;
+    out.animated = animated;
+  };
+  bind(a.translation, s.translation, animated_channel(clip.translations));
+  bind(a.scale, s.scale, animated_channel(clip.scales));
+  a.count = s.joints;
+}
+
+// The stream pool of a context of `clip` and what its kernels are given.
+void bind_streams(Context::State& s, const CompressedClip& clip, Variant variant, Isa isa) {
+  s.clip = &clip;
+  s.variant = variant;
+  s.isa = isa;
+  s.kernels = &simd::kernels_for(isa);
+  s.joints = clip.num_joints();
+  s.padded = (s.joints + simd::kBlock - 1) / simd::kBlock * simd::kBlock;
+  if (s.padded == 0) s.padded = simd::kBlock;
+  allocate_streams(s);
+  bind_kernel_args(s, clip);
+}
+
+// What a decoding context keeps per track: the validated views, each track's last
+// segment, the cursors of its chained tracks, their crossing queue, the seek index.
+void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_index) {
+  s.views = std::move(views);
+  s.rotation_caches.resize(s.joints);
+  s.translation_caches.resize(s.joints);
+  s.scale_caches.resize(s.joints);
+  give_cursor_slots(s.views.rotation, s.rotation_caches, s.rotation_chains);
+  give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
+  give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
+  s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
+  if (seek_index)
+    for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
+}
+
+// Throws unless `isa` runs here.
+void check_isa(Isa isa) {
+  if (!isa_supported(isa))
+    throw Error(
+        std::string("instruction set '") + isa_name(isa) +
+        "' is not supported by this CPU or operating system (best supported: " + isa_name(best_isa()) + ")");
+}
+
 }  // namespace
 }  // namespace runtime
 
@@ -213,84 +305,21 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa, const See
     throw Error(std::string("decoder variant '") + variant_name(variant) + "' cannot play the " +
                 codec_name(clip.codec) +
                 " codec (default for it: " + variant_name(default_variant(clip.codec)) + ")");
-  if (!isa_supported(isa))
-    throw Error(
-        std::string("instruction set '") + isa_name(isa) +
-        "' is not supported by this CPU or operating system (best supported: " + isa_name(best_isa()) + ")");
-  State& s = *state_;
-  s.clip = &clip;
-  s.views = std::move(views);
-  s.variant = variant;
-  s.isa = isa;
-  s.kernels = &simd::kernels_for(isa);
-  s.joints = clip.num_joints();
-  s.padded = (s.joints + simd::kBlock - 1) / simd::kBlock * simd::kBlock;
-  if (s.padded == 0) s.padded = simd::kBlock;
-  const size_t stride = stream_stride(s.padded);
-  s.pool = allocate_aligned(stride * kStreams);
-  std::memset(s.pool.get(), 0, stride * kStreams);
-  size_t next = 0;
-  const auto floats = [&] { return reinterpret_cast<float*>(s.pool.get() + stride * next++); };
-  const auto ints = [&] { return reinterpret_cast<int32_t*>(s.pool.get() + stride * next++); };
-  RotationStore& r = s.rotation;
-  for (float*& p : r.a) p = floats();
-  for (float*& p : r.b) p = floats();
-  for (float*& p : r.c) p = floats();
-  for (float*& p : r.d) p = floats();
-  r.rate = floats();
-  r.frame0 = ints();
-  r.frame1 = ints();
-  for (VectorStore* v : {&s.translation, &s.scale}) {
-    for (float*& p : v->value) p = floats();
-    for (float*& p : v->velocity) p = floats();
-    v->frame0 = ints();
-    v->frame1 = ints();
-  }
-  fill(r.a[3], s.padded, 1.0f);  // padding lanes: identity rotations
-  fill(s.scale.value[0], s.padded, 1.0f);
-  fill(s.scale.value[1], s.padded, 1.0f);
-  fill(s.scale.value[2], s.padded, 1.0f);
-
-  simd::SampleArgs& a = s.args;
-  for (int c = 0; c < 4; ++c) {
-    a.rotation.a[c] = r.a[c];
-    a.rotation.b[c] = r.b[c];
-  }
-  for (int c = 0; c < 3; ++c) {
-    a.rotation.c[c] = r.c[c];
-    a.rotation.d[c] = r.d[c];
-  }
-  a.rotation.rate = r.rate;
-  a.rotation.frame0 = r.frame0;
-  const auto bind = [](simd::VectorStreams& out, const VectorStore& v, bool animated) {
-    for (int c = 0; c < 3; ++c) {
-      out.value[c] = v.value[c];
-      out.velocity[c] = v.velocity[c];
-    }
-    out.frame0 = v.frame0;
-    out.animated = animated;
-  };
-  bind(a.translation, s.translation, animated_channel(clip.translations));
-  bind(a.scale, s.scale, animated_channel(clip.scales));
-  a.count = s.joints;
-
-  s.rotation_caches.resize(s.joints);
-  s.translation_caches.resize(s.joints);
-  s.scale_caches.resize(s.joints);
-  give_cursor_slots(s.views.rotation, s.rotation_caches, s.rotation_chains);
-  give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
-  give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
-  s.stale_lanes.resize(s.padded);
-  s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
-  if (seek_index)
-    for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
-  s.invalidate();
+  check_isa(isa);
+  bind_streams(*state_, clip, variant, isa);
+  keep_decoders(*state_, std::move(views), seek_index);
+  state_->invalidate();
 }
 
 Context::Context(const SegmentTable& table) : Context(table, default_isa()) {}
 
-Context::Context(const SegmentTable& table, Isa isa) : Context(table.clip(), table.variant(), isa) {
+// Nothing is decoded: no track views, segment caches, cursors or crossing queue (most
+// of a decoding context's memory, ~38 of ~47 KB for 44 joints: a crowd's instances
+// stay small). The clip was validated by the table.
+Context::Context(const SegmentTable& table, Isa isa) : state_(std::make_unique<State>()) {
+  check_isa(isa);
   State& s = *state_;
+  bind_streams(s, table.clip(), table.variant(), isa);
   s.table = &table.rows();
   s.rotation_slots = slot_streams(s.table->rotation, lane_streams(s.rotation));
   s.translation_slots = slot_streams(s.table->translation, lane_streams(s.translation));
@@ -299,17 +328,7 @@ Context::Context(const SegmentTable& table, Isa isa) : Context(table.clip(), tab
     if (slots->size() != 9 && slots->size() != 8 && slots->size() != 6)  // what copy_row unrolls
       throw Error("segment table rows of " + std::to_string(slots->size()) +
                   " values: not a layout of this build");
-  // Nothing is decoded: no track views, segment caches, cursors or crossing queue
-  // (most of a decoding context's memory, ~38 of ~47 KB for 44 joints: a crowd's
-  // instances stay small).
-  s.views = TrackViews{};
-  s.rotation_caches = {};
-  s.translation_caches = {};
-  s.scale_caches = {};
-  s.rotation_chains = {};
-  s.translation_chains = {};
-  s.scale_chains = {};
-  s.crossings.reset();
+  s.invalidate();
 }
 
 Context::~Context() = default;
