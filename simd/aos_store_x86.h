@@ -29,8 +29,9 @@ struct AosStore {
 };
 
 template <class A>
-[[gnu::always_inline]] inline void AosStore<A>::store4(float* out, __m128 v0, __m128 v1, __m128 v2, __m128 v3, __m128 v4, __m128 v5,
-                                __m128 v6, __m128 v7, __m128 v8, __m128 v9) {
+[[gnu::always_inline]] inline void AosStore<A>::store4(float* out, __m128 v0, __m128 v1, __m128 v2, __m128 v3,
+                                                       __m128 v4, __m128 v5, __m128 v6, __m128 v7, __m128 v8,
+                                                       __m128 v9) {
   _MM_TRANSPOSE4_PS(v0, v1, v2, v3);               // now v_l = rotation of joint l
   _MM_TRANSPOSE4_PS(v4, v5, v6, v7);               // now v_(4+l) = translation and scale x of joint l
   const __m128 pairs01 = _mm_unpacklo_ps(v8, v9);  // sy0 sz0 sy1 sz1

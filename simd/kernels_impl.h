@@ -54,7 +54,8 @@ template <class O, size_t N>
 // Weights (wq, we) of pose = wq·q + we·e, e = q ⊗ (axis, 0): cos(h) and sin(h) or
 // an approximation with the same ratio.
 template <class O, Variant V>
-[[gnu::always_inline]] inline void slerp180_weights(const typename O::F& h, typename O::F& wq, typename O::F& we) {
+[[gnu::always_inline]] inline void slerp180_weights(const typename O::F& h, typename O::F& wq,
+                                                    typename O::F& we) {
   using F = typename O::F;
   if constexpr (V == Variant::slerp180_sincos) {
     O::sincos(h, we, wq);
@@ -89,7 +90,8 @@ template <class O, Variant V>
 
 // Velocity codecs: the key pose q advanced by the half-angle h = rate·u about axis.
 template <class O, Variant V>
-[[gnu::always_inline]] inline Quat4<O> velocity_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> velocity_rotation(const RotationStreams& s, size_t i,
+                                                         const typename O::F& u) {
   using F = typename O::F;
   const F qx = O::load(s.a[0] + i), qy = O::load(s.a[1] + i), qz = O::load(s.a[2] + i),
           qw = O::load(s.a[3] + i);
@@ -110,7 +112,8 @@ template <class O, Variant V>
 
 // Exp-map codec: exp(v0 + u·delta).
 template <class O, Variant V>
-[[gnu::always_inline]] inline Quat4<O> expmap_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> expmap_rotation(const RotationStreams& s, size_t i,
+                                                       const typename O::F& u) {
   using F = typename O::F;
   const F vx = O::fma(u, O::load(s.d[0] + i), O::load(s.c[0] + i));
   const F vy = O::fma(u, O::load(s.d[1] + i), O::load(s.c[1] + i));
@@ -137,7 +140,8 @@ template <class O, Variant V>
 
 // Keyframe codec: nlerp(q0, q1, u/len).
 template <class O>
-[[gnu::always_inline]] inline Quat4<O> keyframe_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> keyframe_rotation(const RotationStreams& s, size_t i,
+                                                         const typename O::F& u) {
   using F = typename O::F;
   const F t = u * O::load(s.rate + i);
   F r[4];
@@ -151,7 +155,8 @@ template <class O>
 }
 
 template <class O, Variant V>
-[[gnu::always_inline]] inline Quat4<O> evaluate_rotation(const RotationStreams& s, size_t i, const typename O::F& u) {
+[[gnu::always_inline]] inline Quat4<O> evaluate_rotation(const RotationStreams& s, size_t i,
+                                                         const typename O::F& u) {
   if constexpr (V == Variant::expmap_poly || V == Variant::expmap_sincos) {
     return expmap_rotation<O, V>(s, i, u);
   } else if constexpr (V == Variant::nlerp) {
@@ -164,7 +169,8 @@ template <class O, Variant V>
 // Translations and scales: value + u·velocity (constant channels: value only, known
 // before the loop: no branch in it).
 template <class O, bool kAnimated>
-[[gnu::always_inline]] inline Vec3b<O> evaluate_vector(const VectorStreams& s, size_t i, int32_t frame, const typename O::F& frac) {
+[[gnu::always_inline]] inline Vec3b<O> evaluate_vector(const VectorStreams& s, size_t i, int32_t frame,
+                                                       const typename O::F& frac) {
   using F = typename O::F;
   const F x = O::load(s.value[0] + i), y = O::load(s.value[1] + i), z = O::load(s.value[2] + i);
   if constexpr (!kAnimated) {
@@ -180,7 +186,8 @@ template <class O, bool kAnimated>
 // in registers) where the block is full; the last, partial block goes through a
 // stack buffer (never past `count`).
 template <class O, bool kAos>
-[[gnu::always_inline]] inline void store_block(const SampleArgs& a, size_t i, size_t lanes, const typename O::F (&v)[10]) {
+[[gnu::always_inline]] inline void store_block(const SampleArgs& a, size_t i, size_t lanes,
+                                               const typename O::F (&v)[10]) {
   constexpr size_t W = O::width;
   if constexpr (kAos) {
     float* out = a.aos + i * 10;
