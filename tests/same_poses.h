@@ -1,20 +1,31 @@
 // Shared by the tests that compare two ways of playing a clip bit for bit (a
-// SeekIndex, a SegmentTable against plain decoding): the comparison, the times, and
-// a crowd sampled on two threads against one thread.
+// SeekIndex, a SegmentTable against plain decoding): the comparison, the times, a
+// crowd sampled on two threads against one thread, and corrupt payloads.
 #pragma once
 
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "vela/error.h"
 #include "vela/runtime.h"
 
 namespace vela::testing {
 
 inline bool same_bits(const std::vector<Transformf>& a, const std::vector<Transformf>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Transformf)) == 0;
+}
+
+// Whether contexts a and b (of the same clip) sample the same bits at `time`.
+inline bool same_pose_at(Context& a, Context& b, double time) {
+  std::vector<Transformf> x(a.clip().num_joints()), y(b.clip().num_joints());
+  sample(a, time, x);
+  sample(b, time, y);
+  return same_bits(x, y);
 }
 
 // Forward at 60 Hz over the loop's end, backward, random jumps, and past both ends.
@@ -50,6 +61,34 @@ inline void expect_crowds_alike(std::vector<Context>& with, std::vector<Context>
     sample_batch(y, 1);
     for (size_t i = 0; i < n; ++i) ASSERT_TRUE(same_bits(a[i], b[i])) << "round " << round << " " << i;
   }
+}
+
+// Copies of `good` with one payload bit flipped (every 97th from a quarter of the
+// payload on), until five of them failed to build: `build(clip)` makes the aid (a
+// SeekIndex, a SegmentTable) or throws vela::Error, which must name the clip and the
+// joint ("<what> of clip '<name>', joint "); where it builds, `play(clip, aid, bit)`
+// checks it. Both outcomes must occur.
+template <class Build, class Play>
+void expect_corrupt_payloads_fail_or_play(const CompressedClip& good, const std::string& what, Build build,
+                                          Play play) {
+  int build_failures = 0, builds = 0;
+  for (size_t bit = good.payload.size() * 2; bit < good.payload.size() * 8 && build_failures < 5; bit += 97) {
+    CompressedClip clip = good;
+    clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
+    std::optional<decltype(build(clip))> aid;
+    try {
+      aid.emplace(build(clip));
+    } catch (const Error& e) {
+      ++build_failures;
+      const std::string message = e.what();
+      EXPECT_NE(message.find(what + " of clip '" + clip.name + "', joint "), std::string::npos) << message;
+      continue;
+    }
+    ++builds;
+    play(clip, *aid, bit);
+  }
+  EXPECT_GT(build_failures, 0);
+  EXPECT_GT(builds, 0);
 }
 
 }  // namespace vela::testing

@@ -205,10 +205,7 @@ TEST(SeekIndex, AMovedIndexKeepsWorkingAndTheMovedFromOneThrows) {
   EXPECT_EQ(second.snapshots(), snapshots);
   Context context(clip, default_variant(clip.codec), best_isa(), &second);
   Context plain(clip, default_variant(clip.codec), best_isa());
-  std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
-  sample(context, 0.37 * clip.duration(), a);
-  sample(plain, 0.37 * clip.duration(), b);
-  EXPECT_TRUE(same_bits(a, b));
+  EXPECT_TRUE(testing::same_pose_at(context, plain, 0.37 * clip.duration()));
   EXPECT_THROW(first.snapshots(), Error);  // NOLINT(bugprone-use-after-move): what is tested
   EXPECT_THROW(Context(clip, default_variant(clip.codec), best_isa(), &first), Error);
 }
@@ -240,22 +237,9 @@ TEST(SeekIndex, RejectsAZeroSpacingAndAnotherClip) {
 // or, where it builds, contexts with and without it fail at the same times and
 // agree elsewhere.
 TEST(SeekIndex, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
-  const CompressedClip& good = long_chained_clip();
-  int build_failures = 0, builds = 0;
-  for (size_t bit = good.payload.size() * 2; bit < good.payload.size() * 8 && build_failures < 5; bit += 97) {
-    CompressedClip clip = good;
-    clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
-    std::optional<SeekIndex> index;
-    try {
-      index.emplace(clip, 4);
-    } catch (const Error& e) {
-      ++build_failures;
-      const std::string what = e.what();
-      EXPECT_NE(what.find("seek index of clip '" + clip.name + "', joint "), std::string::npos) << what;
-      continue;
-    }
-    ++builds;
-    Context indexed(clip, default_variant(clip.codec), best_isa(), &*index);
+  const auto build = [](const CompressedClip& clip) { return SeekIndex(clip, 4); };
+  const auto play = [](const CompressedClip& clip, const SeekIndex& index, size_t bit) {
+    Context indexed(clip, default_variant(clip.codec), best_isa(), &index);
     Context plain(clip, default_variant(clip.codec), best_isa());
     std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
     std::mt19937 rng{uint32_t(bit)};
@@ -278,9 +262,8 @@ TEST(SeekIndex, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
         ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " t=" << t;
       }
     }
-  }
-  EXPECT_GT(build_failures, 0);
-  EXPECT_GT(builds, 0);
+  };
+  testing::expect_corrupt_payloads_fail_or_play(long_chained_clip(), "seek index", build, play);
 }
 
 }  // namespace

@@ -257,12 +257,20 @@ TEST(SegmentTable, AMovedTableKeepsWorkingAndTheMovedFromOneThrows) {
   EXPECT_EQ(second.segments(), segments);
   Context context(second, best_isa());
   Context plain(clip, default_variant(clip.codec), best_isa());
-  std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
-  sample(context, 0.37 * clip.duration(), a);
-  sample(plain, 0.37 * clip.duration(), b);
-  EXPECT_TRUE(same_bits(a, b));
+  EXPECT_TRUE(testing::same_pose_at(context, plain, 0.37 * clip.duration()));
   EXPECT_THROW(first.segments(), Error);  // NOLINT(bugprone-use-after-move): what is tested
   EXPECT_THROW(Context(first, best_isa()), Error);
+}
+
+// time_playback(clip, timing) throws vela::Error saying `text`.
+void expect_timing_refused(const CompressedClip& clip, const PlaybackTimingSettings& timing,
+                           const std::string& text) {
+  try {
+    time_playback(clip, timing);
+    ADD_FAILURE() << "accepted; expected an error saying \"" << text << "\"";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+  }
 }
 
 TEST(SegmentTable, ContextsCheckTheVariantAndTimingChecksTheClip) {
@@ -274,50 +282,22 @@ TEST(SegmentTable, ContextsCheckTheVariantAndTimingChecksTheClip) {
   PlaybackTimingSettings timing;
   timing.variant = default_variant(copy.codec);
   timing.segment_table = &table;
-  try {
-    time_playback(copy, timing);
-    ADD_FAILURE() << "a table of another clip object accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("segment table"), std::string::npos) << e.what();
-  }
-  timing.variant = Variant::expmap_sincos;  // the table is of expmap_poly
+  expect_timing_refused(copy, timing, "segment table");  // of another clip object
+  timing.variant = Variant::expmap_sincos;               // the table is of expmap_poly
   ASSERT_EQ(table.variant(), Variant::expmap_poly);
-  try {
-    time_playback(clip, timing);
-    ADD_FAILURE() << "a table of another decoder variant accepted";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("decoder variant expmap-poly"), std::string::npos) << e.what();
-  }
+  expect_timing_refused(clip, timing, "decoder variant expmap-poly");
   timing.variant = table.variant();
   const SeekIndex index(clip);
   timing.seek_index = &index;
-  try {
-    time_playback(clip, timing);
-    ADD_FAILURE() << "a seek index and a segment table accepted together";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("not both"), std::string::npos) << e.what();
-  }
+  expect_timing_refused(clip, timing, "not both");  // a seek index and a table
 }
 
 // A corrupt track: the table fails to build, naming the clip and the joint; or,
 // where it builds, it plays exactly as decoding does.
 TEST(SegmentTable, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
-  const CompressedClip& good = testing::compressed_synthetic(Codec::velocity_chained, 23, 480);
-  int build_failures = 0, builds = 0;
-  for (size_t bit = good.payload.size() * 2; bit < good.payload.size() * 8 && build_failures < 5; bit += 97) {
-    CompressedClip clip = good;
-    clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
-    std::optional<SegmentTable> table;
-    try {
-      table.emplace(clip);
-    } catch (const Error& e) {
-      ++build_failures;
-      const std::string what = e.what();
-      EXPECT_NE(what.find("segment table of clip '" + clip.name + "', joint "), std::string::npos) << what;
-      continue;
-    }
-    ++builds;
-    Context tabled(*table, best_isa());
+  const auto build = [](const CompressedClip& clip) { return SegmentTable(clip); };
+  const auto play = [](const CompressedClip& clip, const SegmentTable& table, size_t bit) {
+    Context tabled(table, best_isa());
     Context plain(clip, default_variant(clip.codec), best_isa());
     std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
     std::mt19937 rng{uint32_t(bit)};
@@ -328,9 +308,9 @@ TEST(SegmentTable, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
       sample(plain, t, b);  // (every key decoded once already: none throws)
       ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " t=" << t;
     }
-  }
-  EXPECT_GT(build_failures, 0);
-  EXPECT_GT(builds, 0);
+  };
+  testing::expect_corrupt_payloads_fail_or_play(
+      testing::compressed_synthetic(Codec::velocity_chained, 23, 480), "segment table", build, play);
 }
 
 }  // namespace

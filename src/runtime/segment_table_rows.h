@@ -50,7 +50,7 @@ struct TableChannel {
   // The frames of a constant or bind track's one segment, as its lane holds them: 0 and
   // never (kNeverFrame). (An animated track's frames are below 2^24: a lane holds
   // them as they are.)
-  static constexpr uint32_t kOneSegment[2] = {0, uint32_t(INT32_MAX)};
+  static constexpr uint32_t kOneSegment[2] = {0, uint32_t(kNeverFrame)};
   std::vector<uint8_t> slots;          // the stream of each value of a row
   std::vector<float> values;           // the rows, slots.size() values each
   std::vector<uint32_t> key_at_frame;  // dense animated tracks': the key of each frame
