@@ -80,16 +80,23 @@ void run_sequential(benchmark::State& state, const CompressedClip& clip, Variant
 }
 
 // Times inside one source frame interval: no track crosses a key, so nothing is
-// refreshed and the figure is the kernels' alone (arithmetic, loads, stores).
-void run_no_crossing(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa) {
+// refreshed and the figure is the kernels' alone (arithmetic, loads, stores), written
+// as transforms or, with `soa`, as PoseSoA streams (no transpose).
+void run_no_crossing(benchmark::State& state, const CompressedClip& clip, Variant variant, Isa isa,
+                     bool soa) {
   Context context(clip, variant, isa);
   std::vector<Transformf> out(clip.num_joints());
+  SoaPool pool(clip.num_joints());
   const double frame = 1.0 / clip.sample_rate;
   const double start = clip.num_samples > 2 ? std::floor(double(clip.num_samples / 2)) * frame : 0.0;
   sample(context, start, std::span<Transformf>(out));  // the one refresh, untimed
   uint32_t i = 0;
   for (auto _ : state) {
-    sample(context, start + frame * (0.05 + 0.9 * double(i++ & 15) / 16.0), std::span<Transformf>(out));
+    const double time = start + frame * (0.05 + 0.9 * double(i++ & 15) / 16.0);
+    if (soa)
+      sample(context, time, pool.pose);
+    else
+      sample(context, time, std::span<Transformf>(out));
     benchmark::ClobberMemory();
   }
 }
@@ -165,7 +172,8 @@ void run_playback(benchmark::State& state, const BenchInfo& info) {
   if (info.mode == "sequential") run_sequential(state, *clip, v, isa, false, none);
   if (info.mode == "sequential_soa") run_sequential(state, *clip, v, isa, true, none);
   if (info.mode == "sequential_table") run_sequential(state, *clip, v, isa, false, tabled);
-  if (info.mode == "no_crossing") run_no_crossing(state, *clip, v, isa);
+  if (info.mode == "no_crossing") run_no_crossing(state, *clip, v, isa, false);
+  if (info.mode == "no_crossing_soa") run_no_crossing(state, *clip, v, isa, true);
   if (info.mode == "random") run_random(state, *clip, v, isa, none);
   if (info.mode == "cold") run_cold(state, *clip, v, isa, none);
   if (info.mode == "random_indexed") run_random(state, *clip, v, isa, indexed);
@@ -191,7 +199,7 @@ void register_playback_benchmarks() {
       for (const Variant variant : variants_of(codec))
         for (const Isa isa : supported_isas()) {
           BenchInfo info{"playback", "", clip, codec, variant, isa, 1};
-          for (const char* mode : {"sequential", "no_crossing", "random", "cold"}) {
+          for (const char* mode : {"sequential", "no_crossing", "no_crossing_soa", "random", "cold"}) {
             info.mode = mode;
             register_one(info);
           }

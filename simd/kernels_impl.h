@@ -182,45 +182,59 @@ template <class O, bool kAnimated>
   }
 }
 
-// Writes `lanes` joints starting at joint i: whole vectors (or, for AoS, a transpose
-// in registers) where the block is full; the last, partial block goes through a
-// stack buffer (never past `count`).
+// Writes the W joints of a full block starting at joint i: whole vectors, or for AoS a
+// transpose in registers.
 template <class O, bool kAos>
-[[gnu::always_inline]] inline void store_block(const SampleArgs& a, size_t i, size_t lanes,
-                                               const typename O::F (&v)[10]) {
-  constexpr size_t W = O::width;
+[[gnu::always_inline]] inline void store_block(const SampleArgs& a, size_t i, const typename O::F (&v)[10]) {
   if constexpr (kAos) {
-    float* out = a.aos + i * 10;
-    if (lanes == W) return O::store_transforms(out, v);
-    // Transposed into the buffer, then one contiguous copy of the lanes wanted.
-    alignas(64) float tmp[W * 10];
-    O::store_transforms(tmp, v);
-    for (size_t k = 0; k < lanes * 10; ++k) out[k] = tmp[k];
-  } else if (lanes == W) {
-    for (int k = 0; k < 10; ++k) O::store(a.soa[k] + i, v[k]);
+    O::store_transforms(a.aos + i * 10, v, O::width);
   } else {
-    alignas(64) float tmp[W];
-    for (int k = 0; k < 10; ++k) {
-      O::store_aligned(tmp, v[k]);
-      for (size_t l = 0; l < lanes; ++l) a.soa[k][i + l] = tmp[l];
-    }
+    for (int k = 0; k < 10; ++k) O::store(a.soa[k] + i, v[k]);
   }
 }
 
-// Every joint of `a`, W at a time (the last, partial block through a buffer).
+// Writes the first `lanes` (< W) joints of the last, partial block, never past `count`:
+// the transpose's stores of those joints only, or the streams' first lanes.
+template <class O, bool kAos>
+[[gnu::always_inline]] inline void store_partial_block(const SampleArgs& a, size_t i, size_t lanes,
+                                                       const typename O::F (&v)[10]) {
+  if constexpr (kAos) {
+    O::store_transforms(a.aos + i * 10, v, lanes);
+  } else {
+    for (int k = 0; k < 10; ++k) O::store_first(a.soa[k] + i, v[k], lanes);
+  }
+}
+
+// The 10 output components of the W joints starting at joint i.
+template <class O, Variant V, bool kTranslations, bool kScales>
+[[gnu::always_inline]] inline void evaluate_block(const SampleArgs& a, size_t i, const typename O::F& frac,
+                                                  typename O::F (&values)[10]) {
+  const typename O::F u = O::frame_u(a.rotation.frame0 + i, a.frame, frac);
+  const Quat4<O> r = evaluate_rotation<O, V>(a.rotation, i, u);
+  const Vec3b<O> t = evaluate_vector<O, kTranslations>(a.translation, i, a.frame, frac);
+  const Vec3b<O> s = evaluate_vector<O, kScales>(a.scale, i, a.frame, frac);
+  values[0] = r.x, values[1] = r.y, values[2] = r.z, values[3] = r.w;
+  values[4] = t.x, values[5] = t.y, values[6] = t.z;
+  values[7] = s.x, values[8] = s.y, values[9] = s.z;
+}
+
+// Every joint of `a`, W at a time: the full blocks in a loop whose stores need no
+// buffer (so the compiler keeps the values in registers), then the partial block.
 template <class O, Variant V, bool kAos, bool kTranslations, bool kScales>
 void sample_blocks(const SampleArgs& a) {
   using F = typename O::F;
   constexpr size_t W = O::width;
   const F frac = O::splat(a.frac);
-  for (size_t i = 0; i < a.count; i += W) {
-    const F u = O::frame_u(a.rotation.frame0 + i, a.frame, frac);
-    const Quat4<O> r = evaluate_rotation<O, V>(a.rotation, i, u);
-    const Vec3b<O> t = evaluate_vector<O, kTranslations>(a.translation, i, a.frame, frac);
-    const Vec3b<O> s = evaluate_vector<O, kScales>(a.scale, i, a.frame, frac);
-    const F values[10] = {r.x, r.y, r.z, r.w, t.x, t.y, t.z, s.x, s.y, s.z};
-    const size_t left = a.count - i;
-    store_block<O, kAos>(a, i, left < W ? left : W, values);
+  size_t i = 0;
+  for (; i + W <= a.count; i += W) {
+    F values[10];
+    evaluate_block<O, V, kTranslations, kScales>(a, i, frac, values);
+    store_block<O, kAos>(a, i, values);
+  }
+  if (i < a.count) {
+    F values[10];
+    evaluate_block<O, V, kTranslations, kScales>(a, i, frac, values);
+    store_partial_block<O, kAos>(a, i, a.count - i, values);
   }
 }
 

@@ -27,6 +27,10 @@ struct ScalarOps {
   }
   static void store(float* p, F v) { *p = v; }
   static void store_aligned(float* p, F v) { *p = v; }
+  // (Blocks of one joint are never partial.)
+  static void store_first(float* p, F v, size_t n) {
+    if (n > 0) *p = v;
+  }
   static F splat(float v) { return v; }
 
   using D = double;
@@ -49,8 +53,9 @@ struct ScalarOps {
   static uint32_t stale_mask(const int32_t* frame0, const int32_t* frame1, int32_t frame) {
     return frame < *frame0 || frame >= *frame1 ? 1u : 0u;
   }
-  static void store_transforms(float* out, const F (&v)[10]) {
-    for (int k = 0; k < 10; ++k) out[k] = v[k];
+  static void store_transforms(float* out, const F (&v)[10], size_t lanes) {
+    if (lanes > 0)
+      for (int k = 0; k < 10; ++k) out[k] = v[k];
   }
 };
 

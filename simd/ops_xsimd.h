@@ -51,6 +51,34 @@ struct XsimdOps {
   }
   static void store(float* p, const F& v) { v.store_unaligned(p); }
   static void store_aligned(float* p, const F& v) { v.store_aligned(p); }
+  // Lanes [0, n) of v at p, n < width: one masked store on AVX-512; otherwise 4, 2 and
+  // 1 lanes as n's bits say (AVX2's masked store is slow on AMD cores, and a loop
+  // through memory became a memcpy call).
+  [[gnu::always_inline]] static void store_first(float* p, const F& v, size_t n) {
+#if defined(__AVX512F__)
+    if constexpr (width == 16) return _mm512_mask_storeu_ps(p, __mmask16((1u << n) - 1u), v);
+#endif
+#if defined(__AVX__)
+    if constexpr (width == 8) {
+      __m128 part = _mm256_castps256_ps128(v);
+      if (n & 4) {
+        _mm_storeu_ps(p, part);
+        p += 4;
+        part = _mm256_extractf128_ps(v, 1);
+      }
+      return store_first_of_four(p, part, n & 3);
+    }
+#endif
+    if constexpr (width == 4) store_first_of_four(p, v, n);
+  }
+  [[gnu::always_inline]] static void store_first_of_four(float* p, __m128 part, size_t n) {
+    if (n & 2) {
+      _mm_storel_pi(reinterpret_cast<__m64*>(p), part);
+      p += 2;
+      part = _mm_movehl_ps(part, part);
+    }
+    if (n & 1) _mm_store_ss(p, part);
+  }
   static F splat(float v) { return F(v); }
 
   // Doubles, for the chained key crossings (chain_crossings_impl.h): only the IEEE
@@ -118,30 +146,17 @@ struct XsimdOps {
 #endif
     if constexpr (width == 4) return uint32_t(_mm_movemask_ps(_mm_castsi128_ps(bits)));
   }
-  // One full block of `width` joints as packed Transformf, transposed in registers.
-  [[gnu::always_inline]] static void store_transforms(float* out, const F (&v)[10]) {
+  // The first `lanes` joints of a block as packed Transformf, transposed in registers
+  // (a full block: lanes = width, a constant).
+  [[gnu::always_inline]] static void store_transforms(float* out, const F (&v)[10], size_t lanes) {
 #if defined(__AVX512F__)
-    if constexpr (width == 16) {
-      __m256 lo[10], hi[10];
-      for (int k = 0; k < 10; ++k) {
-        lo[k] = _mm512_castps512_ps256(v[k]);
-        hi[k] = _mm512_extractf32x8_ps(v[k], 1);
-      }
-      AosStore<A>::store8(out, lo);
-      AosStore<A>::store8(out + 80, hi);
-      return;
-    }
+    if constexpr (width == 16) return AosStore<A>::store16(out, v, lanes);
 #endif
 #if defined(__AVX__)
-    if constexpr (width == 8) {
-      __m256 r[10];
-      for (int k = 0; k < 10; ++k) r[k] = v[k];
-      AosStore<A>::store8(out, r);
-      return;
-    }
+    if constexpr (width == 8) return AosStore<A>::store8(out, v, lanes);
 #endif
     if constexpr (width == 4)
-      AosStore<A>::store4(out, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9]);
+      AosStore<A>::store4(out, v[0], v[1], v[2], v[3], v[4], v[5], v[6], v[7], v[8], v[9], lanes);
   }
 };
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <map>
 #include <optional>
 #include <random>
 #include <string>
@@ -82,6 +83,8 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
         ASSERT_TRUE(same_bits(with, without)) << where << " t=" << t;
         ASSERT_TRUE(same_lanes(tabled, plain)) << where << " t=" << t;
       }
+      // Playing forward stepped onto key frames without searching the lanes.
+      EXPECT_GT(tabled.state().table_steps, 0u) << where;
       for (size_t i = 0; i < times.size(); i += 10) {
         Context cold(table, isa);
         Context cold_plain(clip, variant, isa);
@@ -150,6 +153,34 @@ TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
   expect_same_bits_from_table(clip, variants_of(clip.codec), "sparse keys");
 }
 
+// The channel's step frames are every frame after 0 some track has a key at, in
+// order, each listing exactly the joints keyed there, then the end entry.
+void expect_step_frames_of_keys(const runtime::TableChannel& channel, const std::string& what) {
+  std::map<int32_t, std::vector<uint32_t>> keyed;  // frame: joints
+  for (uint32_t j = 0; j < channel.tracks.size(); ++j)
+    for (const uint32_t frame : channel.tracks[j].frames)
+      if (frame > 0 && frame < uint32_t(runtime::kNeverFrame)) keyed[int32_t(frame)].push_back(j);
+  if (keyed.empty()) {
+    EXPECT_TRUE(channel.step_frames.empty()) << what;
+    return;
+  }
+  ASSERT_EQ(channel.step_frames.size(), keyed.size() + 1) << what;
+  size_t entry = 0;
+  for (const auto& [frame, joints] : keyed) {
+    const runtime::TableChannel::StepFrame &at = channel.step_frames[entry],
+                                           &next = channel.step_frames[entry + 1];
+    ASSERT_EQ(at.frame, frame) << what;
+    ASSERT_LE(at.first, next.first) << what;
+    const std::vector<uint32_t> listed(channel.step_joints.begin() + at.first,
+                                       channel.step_joints.begin() + next.first);
+    EXPECT_EQ(listed, joints) << what << " frame " << frame;
+    EXPECT_EQ(channel.step_frame_index(frame), entry) << what;
+    ++entry;
+  }
+  EXPECT_EQ(channel.step_frames.back().frame, runtime::kNeverFrame) << what;
+  EXPECT_EQ(channel.step_frames.back().first, channel.step_joints.size()) << what;
+}
+
 // Row counts, and each frame's row is that of the segment a refresh decodes.
 TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
   for (const Codec codec : kCodecs) {
@@ -178,6 +209,8 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
         }
       }
     }
+    for (const runtime::TableChannel* channel : {&rows.rotation, &rows.translation, &rows.scale})
+      expect_step_frames_of_keys(*channel, codec_name(codec));
     EXPECT_EQ(table.segments(), expected) << codec_name(codec);
     EXPECT_GT(expected, 3 * clip.num_joints()) << codec_name(codec);  // animated tracks there
     EXPECT_EQ(table.bytes(), SegmentTable::bytes_for(clip, clip.variant)) << codec_name(codec);

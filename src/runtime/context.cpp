@@ -4,6 +4,7 @@
 #include <limits>
 #include <new>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -84,29 +85,54 @@ void give_cursor_slots(const std::vector<codec::TrackView>& views, std::vector<C
 }
 
 // Copies the table's row of joint j's segment holding `frame` into its lanes (`lanes`:
-// the stream of each slot) and its frames. The widths the variants' rows have are
-// unrolled: a key crossing is this copy.
+// the stream of each of the row's kWidth slots) and its frames: a key crossing is
+// this copy.
 template <size_t kWidth>
-inline void copy_values(float* const* lanes, size_t j, const float* row) {
-  for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
-}
-inline void copy_row(const TableChannel& channel, const std::vector<float*>& lanes, int32_t* frame0,
-                     int32_t* frame1, size_t j, uint32_t frame) {
+[[gnu::always_inline]] inline void copy_row(const TableChannel& channel, float* const* lanes, int32_t* frame0,
+                                            int32_t* frame1, size_t j, uint32_t frame) {
   const TableChannel::Track& t = channel.tracks[j];
   const uint32_t key = channel.key(t, frame);
-  const float* row = channel.row(t, key);
-  switch (lanes.size()) {  // (the widths of runtime/segment_table.cpp's rows)
-    case 9:                // slerp180, onlerp, nlerp
-      copy_values<9>(lanes.data(), j, row);
-      break;
-    case 8:  // straightforward
-      copy_values<8>(lanes.data(), j, row);
-      break;
-    default:  // expmap, translations, scales
-      copy_values<6>(lanes.data(), j, row);
-  }
+  const float* row = channel.values.data() + (size_t(t.first_row) + key) * kWidth;
+  for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
   frame0[j] = int32_t(t.frames[key]);  // (below 2^24, or kOneSegment's)
   frame1[j] = int32_t(t.frames[key + 1]);
+}
+
+// Calls copy(width) with `width`, the rows' width, as a constant, so that the copies are
+// unrolled: the widths of runtime/segment_table.cpp's rows.
+template <class Copy>
+void with_row_width(size_t width, Copy copy) {
+  switch (width) {
+    case 9:  // slerp180, onlerp, nlerp
+      return copy(std::integral_constant<size_t, 9>{});
+    case 8:  // straightforward
+      return copy(std::integral_constant<size_t, 8>{});
+    default:  // expmap, translations, scales
+      return copy(std::integral_constant<size_t, 6>{});
+  }
+}
+
+// Playing forward onto the frame where the fresh window ends, the stale lanes are the
+// tracks with a key at that frame (TableChannel::step_frames): copies their rows, with
+// no lane searched, and moves the window on to the next key frame. False (nothing
+// done) for any other frame.
+bool step_onto_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
+                          const std::vector<float*>& lanes, uint32_t frame) {
+  const bool onto_end = fresh.from < fresh.until && int32_t(frame) == fresh.until;
+  if (!onto_end || channel.step_frames.empty()) return false;
+  const auto entry_of_frame = [&](uint32_t at) {
+    return size_t(at) + 1 < channel.step_frames.size() && channel.step_frames[at].frame == fresh.until;
+  };
+  uint32_t at = fresh.until_step;  // (stepping on: the next entry; after a search, looked up once)
+  if (!entry_of_frame(at)) at = channel.step_frame_index(fresh.until);
+  if (!entry_of_frame(at)) return false;
+  const TableChannel::StepFrame& next = channel.step_frames[at + 1];
+  with_row_width(lanes.size(), [&](auto width) {
+    for (uint32_t k = channel.step_frames[at].first; k < next.first; ++k)
+      copy_row<width>(channel, lanes.data(), frame0, frame1, channel.step_joints[k], frame);
+  });
+  fresh = FreshFrames{int32_t(frame), next.frame, at + 1};
+  return true;
 }
 
 // The streams of a channel's rows' slots.
@@ -241,9 +267,16 @@ void Context::State::prepare_from_table(uint32_t frame) {
   const auto nothing = [] {};
   const auto refresh = [&](FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
                            const std::vector<float*>& lanes) {
+    if (fresh.contains(int32_t(frame))) return;
+    if (step_onto_window_end(fresh, frame0, frame1, channel, lanes, frame)) return void(++table_steps);
     refresh_channel(
         *this, fresh, frame0, frame1, int32_t(frame),
-        [&](size_t j) { copy_row(channel, lanes, frame0, frame1, j, frame); }, nothing);
+        [&](size_t j) {
+          with_row_width(lanes.size(), [&](auto width) {
+            copy_row<width>(channel, lanes.data(), frame0, frame1, j, frame);
+          });
+        },
+        nothing);
   };
   refresh(fresh_rotation, rotation.frame0, rotation.frame1, table->rotation, rotation_slots);
   refresh(fresh_translation, translation.frame0, translation.frame1, table->translation, translation_slots);

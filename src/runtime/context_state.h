@@ -55,6 +55,7 @@ struct VectorStore {
 // frame inside it needs no search (on a 24 Hz clip played at 60 Hz, most poses).
 struct FreshFrames {
   int32_t from = 1, until = 0;  // empty: stale for every frame
+  uint32_t until_step = 0;      // from a SegmentTable: the step_frames entry at `until`, if known
   bool contains(int32_t frame) const { return frame >= from && frame < until; }
 };
 
@@ -86,7 +87,8 @@ struct Context::State {
   // slots name them (the frames are written from the track's key frames).
   const SegmentTable::Rows* table = nullptr;
   std::vector<float*> rotation_slots, translation_slots, scale_slots;
-  std::vector<uint32_t> stale_lanes;                       // scratch of find_stale
+  std::vector<uint32_t> stale_lanes;  // scratch of find_stale
+  uint64_t table_steps = 0;  // channel refreshes from the table's frame steps, unsearched (for tests)
   std::unique_ptr<runtime::ChainCrossingBatch> crossings;  // the chained tracks' queued steps
 
   // Refreshes every stale lane for `frame` and sets args.frame/frac.

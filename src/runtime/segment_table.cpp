@@ -2,10 +2,13 @@
 // Context's refresh uses, and kept as the lane values that refresh would write.
 #include "vela/segment_table.h"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "runtime/lane_writers.h"
 #include "runtime/segment_fetch.h"
@@ -138,14 +141,26 @@ bool keys_by_frame(const codec::TrackView& view, uint32_t samples) {
 // What a channel of the table holds, counted before it is built (to reserve it, and
 // for SegmentTable::bytes_for).
 struct ChannelSize {
-  uint64_t rows = 0, keys_by_frame = 0;
+  uint64_t rows = 0, keys_by_frame = 0, step_joints = 0, step_frames = 0;
 };
+
+// Whether a Context can step onto a key at `frame` (TableChannel::step_frames): one
+// after frame 0 (not a constant or bind track's never).
+bool stepped_onto(uint32_t frame) { return frame > 0 && frame < uint32_t(runtime::kNeverFrame); }
+
 ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t samples) {
   ChannelSize size;
+  std::vector<uint32_t> frames;  // stepped onto
   for (const codec::TrackView& view : views) {
     size.rows += segments_of(view);
     if (keys_by_frame(view, samples)) size.keys_by_frame += samples - 1;
+    for (const uint32_t frame : key_frames(view))
+      if (stepped_onto(frame)) frames.push_back(frame);
   }
+  std::sort(frames.begin(), frames.end());
+  size.step_joints = frames.size();
+  const auto distinct = std::unique(frames.begin(), frames.end()) - frames.begin();
+  size.step_frames = frames.empty() ? 0 : uint64_t(distinct) + 1;  // (and the end entry)
   return size;
 }
 
@@ -166,11 +181,32 @@ TableChannel::Track track_rows(TableChannel& channel, uint32_t first_row, const 
   return t;
 }
 
+// The frames the channel's tracks have keys at, after 0, each with the joints keyed
+// there (TableChannel::step_frames), then the end entry. `size`: what it counted.
+void add_step_frames(TableChannel& channel, const ChannelSize& size) {
+  std::vector<std::pair<uint32_t, uint32_t>> keys;  // frame, joint
+  keys.reserve(size.step_joints);
+  for (uint32_t j = 0; j < channel.tracks.size(); ++j)
+    for (const uint32_t frame : channel.tracks[j].frames)
+      if (stepped_onto(frame)) keys.emplace_back(frame, j);
+  if (keys.empty()) return;
+  std::sort(keys.begin(), keys.end());
+  channel.step_frames.reserve(size.step_frames);  // (exactly: bytes_for is what it holds)
+  channel.step_joints.reserve(size.step_joints);
+  for (size_t k = 0; k < keys.size(); ++k) {
+    if (k == 0 || keys[k].first != keys[k - 1].first)
+      channel.step_frames.push_back({int32_t(keys[k].first), uint32_t(k)});
+    channel.step_joints.push_back(keys[k].second);
+  }
+  channel.step_frames.push_back({runtime::kNeverFrame, uint32_t(keys.size())});
+}
+
 template <class AddTrack>
 void add_channel(TableChannel& channel, const CompressedClip& clip, const char* kind,
                  const std::vector<codec::TrackView>& views, AddTrack add_track) {
   const ChannelSize size = channel_size(views, clip.num_samples);
-  if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch)
+  if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch ||
+      size.step_joints >= TableChannel::kSearch)
     throw Error("segment table of clip '" + clip.name + "': more " + kind + " segments or frames than it " +
                 "can index (2^32)");
   channel.values.reserve(size.rows * channel.width());  // (exactly: bytes_for is what it holds)
@@ -186,6 +222,7 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
                   ": " + e.what());
     }
   }
+  add_step_frames(channel, size);
 }
 
 // The bytes a table with these channel sizes holds (SegmentTable::bytes).
@@ -194,7 +231,8 @@ size_t table_bytes(const std::array<ChannelSize, 3>& sizes, const std::array<siz
   size_t bytes = sizeof(SegmentTable::Rows);
   for (size_t c = 0; c < 3; ++c)
     bytes += sizes[c].rows * widths[c] * sizeof(float) + sizes[c].keys_by_frame * sizeof(uint32_t) +
-             joints * sizeof(TableChannel::Track) + widths[c];
+             joints * sizeof(TableChannel::Track) + widths[c] +
+             sizes[c].step_frames * sizeof(TableChannel::StepFrame) + sizes[c].step_joints * sizeof(uint32_t);
   return bytes;
 }
 
@@ -254,7 +292,9 @@ size_t SegmentTable::bytes() const {
   size_t bytes = sizeof(Rows);
   for (const runtime::TableChannel* c : {&r.rotation, &r.translation, &r.scale})
     bytes += c->values.capacity() * sizeof(float) + c->key_at_frame.capacity() * sizeof(uint32_t) +
-             c->tracks.capacity() * sizeof(runtime::TableChannel::Track) + c->slots.capacity();
+             c->tracks.capacity() * sizeof(runtime::TableChannel::Track) + c->slots.capacity() +
+             c->step_frames.capacity() * sizeof(runtime::TableChannel::StepFrame) +
+             c->step_joints.capacity() * sizeof(uint32_t);
   return bytes;
 }
 

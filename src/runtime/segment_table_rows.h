@@ -1,6 +1,7 @@
 // Internal: what a SegmentTable holds, as a Context copies it into its lanes.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -51,16 +52,34 @@ struct TableChannel {
   // never (kNeverFrame). (An animated track's frames are below 2^24: a lane holds
   // them as they are.)
   static constexpr uint32_t kOneSegment[2] = {0, uint32_t(kNeverFrame)};
+  // Playing forward onto the frame where a Context's window of fresh frames ends (the
+  // next frame some track has a key at), the stale lanes are exactly the tracks with a
+  // key at that frame: step_frames lists those frames (after 0, increasing), each with
+  // its joints in step_joints[first, the next entry's first), so that no lane is
+  // searched; an end entry at kNeverFrame follows. One entry a key: the memory stays
+  // proportional to the keys.
+  struct StepFrame {
+    int32_t frame = 0;
+    uint32_t first = 0;  // in step_joints
+  };
   std::vector<uint8_t> slots;          // the stream of each value of a row
   std::vector<float> values;           // the rows, slots.size() values each
   std::vector<uint32_t> key_at_frame;  // dense animated tracks': the key of each frame
   std::vector<Track> tracks;           // one per joint
+  std::vector<StepFrame> step_frames;  // (empty if no track has a key after frame 0)
+  std::vector<uint32_t> step_joints;
   size_t width() const { return slots.size(); }
   size_t rows() const { return values.size() / slots.size(); }
   // The key of track t's segment holding `frame` (at most the clip's samples − 2).
   uint32_t key(const Track& t, uint32_t frame) const {
     if (t.frame_keys != kSearch) return key_at_frame[size_t(t.frame_keys) + frame];
     return t.frames.size() == 2 ? 0 : codec::segment_key(t.frames, frame);
+  }
+  // The entry of step_frames at `frame` (or the first after it; the end entry if none).
+  uint32_t step_frame_index(int32_t frame) const {
+    const auto it = std::lower_bound(step_frames.begin(), step_frames.end(), frame,
+                                     [](const StepFrame& k, int32_t f) { return k.frame < f; });
+    return uint32_t(it - step_frames.begin());
   }
   const float* row(const Track& t, uint32_t key) const {
     return values.data() + (size_t(t.first_row) + key) * slots.size();
