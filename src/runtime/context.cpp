@@ -112,26 +112,34 @@ void with_row_width(size_t width, Copy copy) {
   }
 }
 
-// Playing forward onto the frame where the fresh window ends, the stale lanes are the
-// tracks with a key at that frame (TableChannel::step_frames): copies their rows, with
-// no lane searched, and moves the window on to the next key frame. False (nothing
-// done) for any other frame.
-bool step_onto_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
+// Playing forward up to this many frames past the end of the fresh window, the rows
+// are copied from the frame steps; further (a jump), the lanes are searched.
+constexpr int32_t kMaxSteppedFrames = 4;
+
+// Playing forward onto or just past the frame where the fresh window ends, the stale
+// lanes are the tracks with a key at one of the key frames from the window's end to
+// `frame` (TableChannel::step_frames): copies their rows (a track keyed at two of them,
+// twice), with no lane searched, and moves the window on: from the last of those key
+// frames to the next. False (nothing done) for any other frame.
+bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
                           const std::vector<float*>& lanes, uint32_t frame) {
-  const bool onto_end = fresh.from < fresh.until && int32_t(frame) == fresh.until;
-  if (!onto_end || channel.step_frames.empty()) return false;
-  const auto entry_of_frame = [&](uint32_t at) {
-    return size_t(at) + 1 < channel.step_frames.size() && channel.step_frames[at].frame == fresh.until;
+  const int32_t past_end = int32_t(frame) - fresh.until;
+  const bool near_end = fresh.from < fresh.until && past_end >= 0 && past_end < kMaxSteppedFrames;
+  if (!near_end || channel.step_frames.empty()) return false;
+  const std::vector<TableChannel::StepFrame>& steps = channel.step_frames;
+  const auto entry_of_end = [&](uint32_t at) {
+    return size_t(at) + 1 < steps.size() && steps[at].frame == fresh.until;
   };
   uint32_t at = fresh.until_step;  // (stepping on: the next entry; after a search, looked up once)
-  if (!entry_of_frame(at)) at = channel.step_frame_index(fresh.until);
-  if (!entry_of_frame(at)) return false;
-  const TableChannel::StepFrame& next = channel.step_frames[at + 1];
+  if (!entry_of_end(at)) at = channel.step_frame_index(fresh.until);
+  if (!entry_of_end(at)) return false;
+  uint32_t end = at;  // (at most kMaxSteppedFrames entries; the end entry, at kNeverFrame, stops it)
+  while (steps[end].frame <= int32_t(frame)) ++end;
   with_row_width(lanes.size(), [&](auto width) {
-    for (uint32_t k = channel.step_frames[at].first; k < next.first; ++k)
+    for (uint32_t k = steps[at].first; k < steps[end].first; ++k)
       copy_row<width>(channel, lanes.data(), frame0, frame1, channel.step_joints[k], frame);
   });
-  fresh = FreshFrames{int32_t(frame), next.frame, at + 1};
+  fresh = FreshFrames{steps[end - 1].frame, steps[end].frame, end};
   return true;
 }
 
@@ -268,7 +276,7 @@ void Context::State::prepare_from_table(uint32_t frame) {
   const auto refresh = [&](FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
                            const std::vector<float*>& lanes) {
     if (fresh.contains(int32_t(frame))) return;
-    if (step_onto_window_end(fresh, frame0, frame1, channel, lanes, frame)) return void(++table_steps);
+    if (step_past_window_end(fresh, frame0, frame1, channel, lanes, frame)) return void(++table_steps);
     refresh_channel(
         *this, fresh, frame0, frame1, int32_t(frame),
         [&](size_t j) {
