@@ -2,6 +2,8 @@
 // exact motion models of vela/segment.h in double precision.
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -19,7 +21,14 @@ namespace vela {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr size_t kCounts[] = {1, 3, 17, 31, 44, 63, 257};
+// Every partial block of every width (1…33 joints: each remainder of 16, twice), the
+// shared clips' 44 joints, and more than two blocks of any width.
+constexpr auto kCounts = [] {
+  std::array<size_t, 36> counts{};
+  for (size_t i = 0; i < 33; ++i) counts[i] = i + 1;
+  counts[33] = 44, counts[34] = 63, counts[35] = 257;
+  return counts;
+}();
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
 constexpr int32_t kFrame = 1000;
 constexpr float kCanary = -12345.5f;

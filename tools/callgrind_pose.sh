@@ -65,8 +65,8 @@ for count, name in rows:
         groups["kernel cross_chained_keys (batched chain steps)"] += count
     elif "simd::Kernels<" in name or "simd::impl::sample_blocks<" in name:
         groups["kernel sample (all joints)"] += count
-    elif "Context::State::prepare" in name:
-        groups["Context::State::prepare"] += count
+    elif "Context::State::prepare" in name or "step_past_window_end" in name or "with_row_width" in name:
+        groups["Context::State::prepare"] += count  # (and, from a SegmentTable, its row copies)
     else:
         groups["key crossings: segment decode + other"] += count
 for key, count in groups.items():

@@ -20,9 +20,11 @@ namespace vela {
 // the key pose and q ⊗ axis, and the rate, 36 bytes a rotation segment;
 // straightforward: the pose, the axis and the rate, 32; expmap 24; keyframe 36;
 // translations and scales 24), computed once by the Context's own code; the
-// segments' frames are the track's key frames. A Context given the table copies a
-// row where it would decode a key: poses are bit for bit the same, on any ISA. The
-// price is memory: bytes(), several times the compressed clip (about 40 bytes a
+// segments' frames are the track's key frames. It also lists, for each frame some
+// track has a key at, the joints keyed there, so that playing forward finds the
+// lanes to refresh without searching them. A Context given the table copies a row
+// where it would decode a key: poses are bit for bit the same, on any ISA. The
+// price is memory: bytes(), several times the compressed clip (about 46 bytes a
 // key; the README's "Segment tables" has the figures of the shared clips), though
 // still a fraction of the raw clip.
 //
