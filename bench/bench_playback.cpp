@@ -1,10 +1,9 @@
 // Playback of one instance: sequential (60 Hz, looping), no_crossing (the kernels
-// alone; no_crossing_soa: writing PoseSoA streams), random access and cold, for every clip × codec × variant × ISA; random and
-// cold again with a SeekIndex (random_indexed, cold_indexed) for velocity_chained's
-// default decoder, and sequential, random and cold from a SegmentTable
-// (sequential_table, random_table, cold_table) for each codec's default decoder.
-// One iteration is one whole local pose (rotation, translation and
-// scale of every joint) written.
+// alone; no_crossing_soa: writing PoseSoA streams), random access and cold, for every clip × codec × variant
+// × ISA; random and cold again with a SeekIndex (random_indexed, cold_indexed) for velocity_chained's default
+// decoder, and sequential, random and cold from a SegmentTable (sequential_table, random_table, cold_table)
+// for each codec's default decoder. One iteration is one whole local pose (rotation, translation and scale of
+// every joint) written.
 #include <algorithm>
 #include <cmath>
 #include <map>

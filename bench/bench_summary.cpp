@@ -97,8 +97,9 @@ class Summary {
                  "without the SeekIndex or SegmentTable), `×b` = speed-up of this ISA against scalar for the "
                  "same decoder.\n");
     for (size_t clip = 0; clip < clips().size(); ++clip)
-      for (const char* mode : {"sequential", "sequential_soa", "sequential_table", "no_crossing", "no_crossing_soa",
-                               "random", "random_indexed", "random_table", "cold", "cold_indexed", "cold_table"})
+      for (const char* mode :
+           {"sequential", "sequential_soa", "sequential_table", "no_crossing", "no_crossing_soa", "random",
+            "random_indexed", "random_table", "cold", "cold_indexed", "cold_table"})
         print_playback(clip, mode);
     print_goals();
     print_others("crowd", "Crowd (1000 instances, 60 Hz each)");
