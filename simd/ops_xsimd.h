@@ -3,6 +3,8 @@
 // xsimd_isolated.h), never by the dispatcher.
 #pragma once
 
+#include <cassert>
+
 #ifndef VELA_KERNEL_TU
 #error "simd/ops_xsimd.h is for the per-ISA kernel translation units only"
 #endif
@@ -55,6 +57,7 @@ struct XsimdOps {
   // 1 lanes as n's bits say (AVX2's masked store is slow on AMD cores, and a loop
   // through memory became a memcpy call).
   [[gnu::always_inline]] static void store_first(float* p, const F& v, size_t n) {
+    assert(n < width);  // (a full vector is store(): the bit split below would write none of it)
 #if defined(__AVX512F__)
     if constexpr (width == 16) return _mm512_mask_storeu_ps(p, __mmask16((1u << n) - 1u), v);
 #endif

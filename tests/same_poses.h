@@ -34,7 +34,10 @@ inline std::vector<double> access_pattern(const CompressedClip& clip, uint32_t s
   const double d = clip.duration();
   for (double t = 0.8 * d; t < 1.2 * d; t += 1.0 / 60) times.push_back(t < d ? t : t - d);
   for (double t = d; t > 0; t -= 2.7 / clip.sample_rate) times.push_back(t);
-  for (double t = 0; t < d; t += 2.3 / clip.sample_rate) times.push_back(t);  // (forward, past keys)
+  // Forward past keys: 2.3 frames a step, and 4.3 (a SegmentTable's contexts step over
+  // at most 4 frames past their fresh window and search beyond).
+  for (double step : {2.3, 4.3})
+    for (double t = 0; t < d; t += step / clip.sample_rate) times.push_back(t);
   std::mt19937 rng(seed);
   std::uniform_real_distribution<double> any(0.0, d);
   for (int i = 0; i < 150; ++i) times.push_back(any(rng));

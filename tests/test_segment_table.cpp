@@ -9,6 +9,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "codec/track_view.h"
@@ -18,6 +19,7 @@
 #include "runtime/segment_table_rows.h"
 #include "runtime_test_clips.h"
 #include "same_poses.h"
+#include "simd/kernels.h"
 #include "vela/compress.h"
 #include "vela/error.h"
 #include "vela/playback_timing.h"
@@ -53,6 +55,21 @@ bool same_lanes(Context& tabled, Context& plain) {
   return all;
 }
 
+// Each channel's window of fresh frames is what its lanes say (simd frame_window): no
+// wider (a stale lane would be played), no narrower (a refresh would search for nothing).
+bool windows_match_lanes(Context& context) {
+  const Context::State& x = context.state();
+  bool all = true;
+  for (const auto& [fresh, frame0, frame1] :
+       {std::tuple{x.fresh_rotation, x.rotation.frame0, x.rotation.frame1},
+        std::tuple{x.fresh_translation, x.translation.frame0, x.translation.frame1},
+        std::tuple{x.fresh_scale, x.scale.frame0, x.scale.frame1}}) {
+    const simd::FrameWindow w = x.kernels->frame_window(frame0, frame1, x.padded);
+    all = all && fresh.from == w.from && fresh.until == w.until;
+  }
+  return all;
+}
+
 std::vector<Variant> variants_of(Codec codec) {
   std::vector<Variant> out;
   for (int v = 0; v <= int(Variant::nlerp); ++v)
@@ -82,6 +99,7 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
         sample(plain, t, without);
         ASSERT_TRUE(same_bits(with, without)) << where << " t=" << t;
         ASSERT_TRUE(same_lanes(tabled, plain)) << where << " t=" << t;
+        ASSERT_TRUE(windows_match_lanes(tabled)) << where << " t=" << t;
       }
       // Playing forward stepped onto key frames without searching the lanes.
       EXPECT_GT(tabled.state().table_steps, 0u) << where;

@@ -193,26 +193,29 @@ TEST_P(KernelTest, EveryVariantMatchesTheExactModelWithinItsBound) {
     Worst worst;
     for (const size_t count : kCounts) {
       Fixture f(variant, count, uint32_t(count * 31 + v));
-      // AoS, with canaries after the last joint.
-      std::vector<Transformf> aos(count + 3);
+      // AoS, with canaries after the last joint: every float of as many joints as a
+      // partial block of the widest ISA could reach past it.
+      constexpr size_t kPast = 15;
+      std::vector<Transformf> aos(count + kPast);
       for (Transformf& t : aos)
         t = Transformf({kCanary, kCanary, kCanary, kCanary}, {kCanary, kCanary, kCanary},
                        {kCanary, kCanary, kCanary});
       f.args.aos = reinterpret_cast<float*>(aos.data());
       table.aos[v](f.args);
       for (size_t i = count; i < aos.size(); ++i)
-        ASSERT_EQ(aos[i].rotation.x, kCanary) << "write past the end";
+        for (int k = 0; k < 10; ++k)
+          ASSERT_EQ(reinterpret_cast<const float*>(&aos[i])[k], kCanary) << "write past the end, float " << k;
       const Worst w = check(f, aos);
       worst.angle = std::max(worst.angle, w.angle);
       worst.vector = std::max(worst.vector, w.vector);
       worst.length = std::max(worst.length, w.length);
       // SoA into streams of exactly `count` floats (+ canaries): same values, bit for bit.
-      std::vector<std::vector<float>> soa(10, std::vector<float>(count + 5, kCanary));
+      std::vector<std::vector<float>> soa(10, std::vector<float>(count + kPast, kCanary));
       f.args.aos = nullptr;
       for (int k = 0; k < 10; ++k) f.args.soa[k] = soa[k].data();
       table.soa[v](f.args);
       for (int k = 0; k < 10; ++k) {
-        for (size_t i = count; i < count + 5; ++i) ASSERT_EQ(soa[k][i], kCanary) << "write past the end";
+        for (size_t i = count; i < count + kPast; ++i) ASSERT_EQ(soa[k][i], kCanary) << "write past the end";
         for (size_t i = 0; i < count; ++i) {
           const float* t = reinterpret_cast<const float*>(&aos[i]);
           ASSERT_EQ(std::memcmp(&soa[k][i], &t[k], sizeof(float)), 0) << "SoA and AoS differ, joint " << i;

@@ -127,12 +127,12 @@ bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, 
   const bool near_end = fresh.from < fresh.until && past_end >= 0 && past_end < kMaxSteppedFrames;
   if (!near_end || channel.step_frames.empty()) return false;
   const std::vector<TableChannel::StepFrame>& steps = channel.step_frames;
-  const auto entry_of_end = [&](uint32_t at) {
+  const auto is_until_entry = [&](uint32_t at) {
     return size_t(at) + 1 < steps.size() && steps[at].frame == fresh.until;
   };
   uint32_t at = fresh.until_step;  // (stepping on: the next entry; after a search, looked up once)
-  if (!entry_of_end(at)) at = channel.step_frame_index(fresh.until);
-  if (!entry_of_end(at)) return false;
+  if (!is_until_entry(at)) at = channel.step_frame_index(fresh.until);
+  if (!is_until_entry(at)) return false;
   uint32_t end = at;  // (at most kMaxSteppedFrames entries; the end entry, at kNeverFrame, stops it)
   while (steps[end].frame <= int32_t(frame)) ++end;
   with_row_width(lanes.size(), [&](auto width) {

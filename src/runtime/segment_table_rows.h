@@ -52,12 +52,12 @@ struct TableChannel {
   // never (kNeverFrame). (An animated track's frames are below 2^24: a lane holds
   // them as they are.)
   static constexpr uint32_t kOneSegment[2] = {0, uint32_t(kNeverFrame)};
-  // Playing forward onto the frame where a Context's window of fresh frames ends (the
-  // next frame some track has a key at), the stale lanes are exactly the tracks with a
-  // key at that frame: step_frames lists those frames (after 0, increasing), each with
-  // its joints in step_joints[first, the next entry's first), so that no lane is
-  // searched; an end entry at kNeverFrame follows. One entry a key: the memory stays
-  // proportional to the keys.
+  // Playing forward onto or a few frames past the frame where a Context's window of
+  // fresh frames ends (the next frame some track has a key at), the stale lanes are
+  // exactly the tracks with a key from that frame to the one played: step_frames lists
+  // the key frames (after 0, increasing), each with its joints in step_joints[first,
+  // the next entry's first), so that no lane is searched; an end entry at kNeverFrame
+  // follows. One entry a key: the memory stays proportional to the keys.
   struct StepFrame {
     int32_t frame = 0;
     uint32_t first = 0;  // in step_joints
