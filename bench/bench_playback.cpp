@@ -6,6 +6,7 @@
 // every joint) written.
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <random>
@@ -42,14 +43,17 @@ std::vector<double> random_times(double duration, uint32_t seed) {
 }
 
 // SoA output streams in one pool with a 64-byte gap between them (streams a
-// multiple of 4 KiB apart alias in the L1 cache and slow every ISA down).
+// multiple of 4 KiB apart alias in the L1 cache and slow every ISA down), each on a
+// cache line (unaligned, the kernels' whole-vector stores split lines: up to 1.8×
+// slower, bench/README.md). As vela bench's PoseBuffer (playback_timing.cpp).
 struct SoaPool {
   explicit SoaPool(size_t joints) {
     const size_t padded = (joints + 15) / 16 * 16;
-    size_t stride = padded + 16;
+    size_t stride = padded + 16;  // (a multiple of 16 floats: every stream stays aligned)
     if (stride % 1024 == 0) stride += 16;
     floats.assign(stride * 10 + 16, 0.0f);
-    float* base = floats.data();
+    const auto address = reinterpret_cast<uintptr_t>(floats.data());
+    float* base = floats.data() + ((64 - address % 64) % 64) / sizeof(float);
     for (int c = 0; c < 4; ++c) pose.rotation[c] = base + stride * size_t(c);
     for (int c = 0; c < 3; ++c) pose.translation[c] = base + stride * size_t(4 + c);
     for (int c = 0; c < 3; ++c) pose.scale[c] = base + stride * size_t(7 + c);

@@ -28,7 +28,10 @@ size_t isa_width(Isa isa);  // joints per step: 1, 4, 4, 8, 16
 
 // Structure-of-arrays output: one stream per component, each with room for at
 // least `capacity` joints (>= the clip's joint count). Exactly num_joints values are
-// written to each stream; no alignment or padding is required.
+// written to each stream; no alignment or padding is required, but streams that
+// start on 64-byte boundaries are faster: the kernels store whole vectors, and an
+// unaligned AVX-512 store touches two cache lines (up to 1.8× slower at 256 joints,
+// bench/README.md).
 struct PoseSoA {
   float* rotation[4] = {};  // x, y, z, w
   float* translation[3] = {};
