@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Runs vela_bench builds in turn, ROUNDS rounds of 5 repetitions each, and prints for
+# every benchmark the fastest CPU time of each build and the ratio last/first, so
+# that two builds are compared in one stretch of a shared machine's time.
+#
+#   tools/alternate_bench.sh FILTER ROUNDS BENCH_BINARY...
+#   tools/alternate_bench.sh '^playback/sequential_table/13_07/' 3 old/bench/vela_bench build/perf/bench/vela_bench
+#
+# The shared clips are read from $VELA_DATA_DIR (default ../shared/data).
+set -euo pipefail
+if [[ $# -lt 3 ]]; then
+  sed -n '2,8p' "$0" >&2
+  exit 2
+fi
+filter=$1 rounds=$2
+shift 2
+data=${VELA_DATA_DIR:-$(cd "$(dirname "$0")/.." && pwd)/../shared/data}
+out=$(mktemp -d)
+trap 'rm -rf "$out"' EXIT
+for _ in $(seq "$rounds"); do
+  i=0
+  for bench in "$@"; do
+    VELA_DATA_DIR=$data "$bench" --benchmark_filter="$filter" --benchmark_min_time=0.05 \
+      --benchmark_repetitions=5 --benchmark_format=csv 2>/dev/null |
+      grep -E '^"(playback|crowd)' | grep -v '_mean\|_median\|_stddev\|_cv' >>"$out/$i.csv" || true
+    i=$((i + 1))
+  done
+done
+python3 - "$out" "$#" <<'PY'
+import collections, csv, math, sys
+folder, builds = sys.argv[1], int(sys.argv[2])
+fastest = []
+for b in range(builds):
+    best = collections.defaultdict(lambda: math.inf)
+    for row in csv.reader(open(f"{folder}/{b}.csv")):
+        best[row[0]] = min(best[row[0]], float(row[3]))  # cpu_time, in the row's time unit
+    fastest.append(best)
+for name in fastest[0]:
+    times = [f.get(name, math.nan) for f in fastest]
+    print(f"{name:90s} " + " ".join(f"{t:10.1f}" for t in times) + f"  ratio {times[-1] / times[0]:.3f}")
+PY
