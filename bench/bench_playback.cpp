@@ -1,9 +1,9 @@
 // Playback of one instance: sequential (60 Hz, looping), no_crossing (the kernels
 // alone; no_crossing_soa: writing PoseSoA streams), random access and cold, for every clip × codec × variant
 // × ISA; random and cold again with a SeekIndex (random_indexed, cold_indexed) for velocity_chained's default
-// decoder, and sequential, random and cold from a SegmentTable (sequential_table, random_table, cold_table)
-// for each codec's default decoder. One iteration is one whole local pose (rotation, translation and scale of
-// every joint) written.
+// decoder, and sequential, random and cold from a SegmentTable (sequential_table, sequential_table_soa,
+// random_table, cold_table) for each codec's default decoder and the velocity codecs' slerp180-poly7. One
+// iteration is one whole local pose (rotation, translation and scale of every joint) written.
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -175,6 +175,7 @@ void run_playback(benchmark::State& state, const BenchInfo& info) {
   if (info.mode == "sequential") run_sequential(state, *clip, v, isa, false, none);
   if (info.mode == "sequential_soa") run_sequential(state, *clip, v, isa, true, none);
   if (info.mode == "sequential_table") run_sequential(state, *clip, v, isa, false, tabled);
+  if (info.mode == "sequential_table_soa") run_sequential(state, *clip, v, isa, true, tabled);
   if (info.mode == "no_crossing") run_no_crossing(state, *clip, v, isa, false);
   if (info.mode == "no_crossing_soa") run_no_crossing(state, *clip, v, isa, true);
   if (info.mode == "random") run_random(state, *clip, v, isa, none);
@@ -207,9 +208,16 @@ void register_playback_benchmarks() {
             register_one(info);
           }
           // SoA output (no transpose to transforms) and playing from a SegmentTable,
-          // for each codec's default decoder.
+          // for each codec's default decoder; from a table also the velocity codecs'
+          // fastest kernel (slerp180-poly7), which the default (sincos) is not.
           if (variant == default_variant(codec))
-            for (const char* mode : {"sequential_soa", "sequential_table", "random_table", "cold_table"}) {
+            for (const char* mode : {"sequential_soa", "sequential_table", "sequential_table_soa",
+                                     "random_table", "cold_table"}) {
+              info.mode = mode;
+              register_one(info);
+            }
+          if (variant == Variant::slerp180_poly7)
+            for (const char* mode : {"sequential_table", "sequential_table_soa", "random_table"}) {
               info.mode = mode;
               register_one(info);
             }

@@ -97,9 +97,9 @@ class Summary {
                  "without the SeekIndex or SegmentTable), `×b` = speed-up of this ISA against scalar for the "
                  "same decoder.\n");
     for (size_t clip = 0; clip < clips().size(); ++clip)
-      for (const char* mode :
-           {"sequential", "sequential_soa", "sequential_table", "no_crossing", "no_crossing_soa", "random",
-            "random_indexed", "random_table", "cold", "cold_indexed", "cold_table"})
+      for (const char* mode : {"sequential", "sequential_soa", "sequential_table", "sequential_table_soa",
+                               "no_crossing", "no_crossing_soa", "random", "random_indexed", "random_table",
+                               "cold", "cold_indexed", "cold_table"})
         print_playback(clip, mode);
     print_goals();
     print_others("crowd", "Crowd (1000 instances, 60 Hz each)");
@@ -204,6 +204,12 @@ class Summary {
       const std::string seq_t = name + ": AVX-512 sequential from a SegmentTable";
       if (const Measured* m = best(clip, "sequential_table", Isa::avx512))
         print_goal(seq_t.c_str(), m, m->ns_per_joint, "ns/joint", 1.0);
+      const std::string seq_ts = name + ": AVX-512 sequential from a SegmentTable, PoseSoA";
+      if (const Measured* m = best(clip, "sequential_table_soa", Isa::avx512))
+        print_goal(seq_ts.c_str(), m, m->ns_per_joint, "ns/joint", 1.0);
+      const std::string seq_t2 = name + ": AVX2 sequential from a SegmentTable";
+      if (const Measured* m = best(clip, "sequential_table", Isa::avx2))
+        print_goal(seq_t2.c_str(), m, m->ns_per_joint, "ns/joint", 1.5);
       const std::string rnd_t = name + ": random access from a SegmentTable";
       if (const Measured* m = best(clip, "random_table", supported_isas().back()))
         print_goal(rnd_t.c_str(), m, m->ns_per_pose, "ns/pose", 300.0);

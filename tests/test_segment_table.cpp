@@ -4,10 +4,12 @@
 // refresh would decode, and the errors a caller can provoke.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <map>
 #include <optional>
 #include <random>
+#include <span>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -171,32 +173,50 @@ TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
   expect_same_bits_from_table(clip, variants_of(clip.codec), "sparse keys");
 }
 
-// The channel's step frames are every frame after 0 some track has a key at, in
-// order, each listing exactly the joints keyed there, then the end entry.
-void expect_step_frames_of_keys(const runtime::TableChannel& channel, const std::string& what) {
-  std::map<int32_t, std::vector<uint32_t>> keyed;  // frame: joints
-  for (uint32_t j = 0; j < channel.tracks.size(); ++j)
-    for (const uint32_t frame : channel.tracks[j].frames)
-      if (frame > 0 && frame < uint32_t(runtime::kNeverFrame)) keyed[int32_t(frame)].push_back(j);
-  if (keyed.empty()) {
+// The channel's step frames are every frame after 0 where some track's segment
+// begins (every key but its first and last), in order, each listing exactly the
+// joints keyed there, then the end entry at the clip's last frame; the step rows are
+// those segments' rows, in that order, with their end frames, and key_rows finds
+// each of them again.
+void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t samples,
+                                const std::string& what) {
+  std::map<int32_t, std::vector<std::pair<uint32_t, uint32_t>>> begun;  // frame: joint, key
+  for (uint32_t j = 0; j < channel.tracks.size(); ++j) {
+    const std::span<const uint32_t> frames = channel.tracks[j].frames;
+    for (uint32_t key = 1; key + 1 < frames.size(); ++key)
+      if (frames[key] < uint32_t(runtime::kNeverFrame)) begun[int32_t(frames[key])].emplace_back(j, key);
+  }
+  if (begun.empty()) {
     EXPECT_TRUE(channel.step_frames.empty()) << what;
     return;
   }
-  ASSERT_EQ(channel.step_frames.size(), keyed.size() + 1) << what;
+  ASSERT_EQ(channel.step_frames.size(), begun.size() + 1) << what;
   size_t entry = 0;
-  for (const auto& [frame, joints] : keyed) {
+  for (const auto& [frame, segments] : begun) {
     const runtime::TableChannel::StepFrame &at = channel.step_frames[entry],
                                            &next = channel.step_frames[entry + 1];
     ASSERT_EQ(at.frame, frame) << what;
-    ASSERT_LE(at.first, next.first) << what;
-    const std::vector<uint32_t> listed(channel.step_joints.begin() + at.first,
-                                       channel.step_joints.begin() + next.first);
-    EXPECT_EQ(listed, joints) << what << " frame " << frame;
+    ASSERT_EQ(next.first - at.first, segments.size()) << what << " frame " << frame;
+    for (size_t i = 0; i < segments.size(); ++i) {
+      const auto [joint, key] = segments[i];
+      const size_t k = at.first + i;
+      const runtime::TableChannel::Track& t = channel.tracks[joint];
+      EXPECT_EQ(channel.step_rows[k].joint, joint) << what << " frame " << frame;
+      EXPECT_EQ(channel.step_rows[k].frame1, int32_t(t.frames[key + 1])) << what << " frame " << frame;
+      EXPECT_EQ(channel.row(t, key), channel.row(channel.first_step_row() + k)) << what << " frame " << frame;
+    }
     EXPECT_EQ(channel.step_frame_index(frame), entry) << what;
     ++entry;
   }
-  EXPECT_EQ(channel.step_frames.back().frame, runtime::kNeverFrame) << what;
-  EXPECT_EQ(channel.step_frames.back().first, channel.step_joints.size()) << what;
+  EXPECT_EQ(channel.step_frames.back().frame, int32_t(samples - 1)) << what;
+  EXPECT_EQ(channel.step_frames.back().first, channel.step_rows.size()) << what;
+  // The first segments come first, joint after joint; every row is some key's, once.
+  for (uint32_t j = 0; j < channel.tracks.size(); ++j)
+    EXPECT_EQ(channel.row(channel.tracks[j], 0), channel.row(j));
+  std::vector<uint32_t> rows = channel.key_rows;
+  std::sort(rows.begin(), rows.end());
+  for (size_t r = 0; r < rows.size(); ++r) ASSERT_EQ(rows[r], r) << what;
+  EXPECT_EQ(rows.size(), channel.rows()) << what;
 }
 
 // Row counts, and each frame's row is that of the segment a refresh decodes.
@@ -228,7 +248,7 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
       }
     }
     for (const runtime::TableChannel* channel : {&rows.rotation, &rows.translation, &rows.scale})
-      expect_step_frames_of_keys(*channel, codec_name(codec));
+      expect_step_frames_of_keys(*channel, clip.num_samples, codec_name(codec));
     EXPECT_EQ(table.segments(), expected) << codec_name(codec);
     EXPECT_GT(expected, 3 * clip.num_joints()) << codec_name(codec);  // animated tracks there
     EXPECT_EQ(table.bytes(), SegmentTable::bytes_for(clip, clip.variant)) << codec_name(codec);

@@ -84,18 +84,25 @@ void give_cursor_slots(const std::vector<codec::TrackView>& views, std::vector<C
     caches[j].chain = chained_animated(views[j]) ? &slots[next++] : nullptr;
 }
 
-// Copies the table's row of joint j's segment holding `frame` into its lanes (`lanes`:
-// the stream of each of the row's kWidth slots) and its frames: a key crossing is
-// this copy.
+// Copies `row` (kWidth values: `lanes`, the stream of each) into joint j's lanes and
+// its frames: a key crossing is this copy.
 template <size_t kWidth>
-[[gnu::always_inline]] inline void copy_row(const TableChannel& channel, float* const* lanes, int32_t* frame0,
-                                            int32_t* frame1, size_t j, uint32_t frame) {
+[[gnu::always_inline]] inline void copy_row(const float* row, float* const* lanes, int32_t* frame0,
+                                            int32_t* frame1, size_t j, int32_t from, int32_t until) {
+  for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
+  frame0[j] = from;
+  frame1[j] = until;
+}
+
+// Joint j's row of the segment holding `frame`, copied into its lanes.
+template <size_t kWidth>
+[[gnu::always_inline]] inline void copy_row_at(const TableChannel& channel, float* const* lanes,
+                                               int32_t* frame0, int32_t* frame1, size_t j, uint32_t frame) {
   const TableChannel::Track& t = channel.tracks[j];
   const uint32_t key = channel.key(t, frame);
-  const float* row = channel.values.data() + (size_t(t.first_row) + key) * kWidth;
-  for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
-  frame0[j] = int32_t(t.frames[key]);  // (below 2^24, or kOneSegment's)
-  frame1[j] = int32_t(t.frames[key + 1]);
+  // (Frames below 2^24, or kOneSegment's.)
+  copy_row<kWidth>(channel.row(t, key), lanes, frame0, frame1, j, int32_t(t.frames[key]),
+                   int32_t(t.frames[key + 1]));
 }
 
 // Calls copy(width) with `width`, the rows' width, as a constant, so that the copies are
@@ -117,10 +124,12 @@ void with_row_width(size_t width, Copy copy) {
 constexpr int32_t kMaxSteppedFrames = 4;
 
 // Playing forward onto or just past the frame where the fresh window ends, the stale
-// lanes are the tracks with a key at one of the key frames from the window's end to
-// `frame` (TableChannel::step_frames): copies their rows (a track keyed at two of them,
-// twice), with no lane searched, and moves the window on: from the last of those key
-// frames to the next. False (nothing done) for any other frame.
+// lanes are the tracks with a segment begun at one of the key frames from the
+// window's end to `frame` (TableChannel::step_frames): copies those step rows, in
+// the table's order (a track with a segment begun at two of them, twice: the later
+// one stays), with no lane searched and no key looked up, and moves the window on:
+// from the last of those key frames to the next. False (nothing done) for any other
+// frame.
 bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
                           const std::vector<float*>& lanes, uint32_t frame) {
   const int32_t past_end = int32_t(frame) - fresh.until;
@@ -133,11 +142,16 @@ bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, 
   uint32_t at = fresh.until_step;  // (stepping on: the next entry; after a search, looked up once)
   if (!is_until_entry(at)) at = channel.step_frame_index(fresh.until);
   if (!is_until_entry(at)) return false;
-  uint32_t end = at;  // (at most kMaxSteppedFrames entries; the end entry, at kNeverFrame, stops it)
-  while (steps[end].frame <= int32_t(frame)) ++end;
+  uint32_t end = at;  // (at most kMaxSteppedFrames entries; the end entry, at the last frame, stops it)
+  while (size_t(end) + 1 < steps.size() && steps[end].frame <= int32_t(frame)) ++end;
   with_row_width(lanes.size(), [&](auto width) {
-    for (uint32_t k = steps[at].first; k < steps[end].first; ++k)
-      copy_row<width>(channel, lanes.data(), frame0, frame1, channel.step_joints[k], frame);
+    const float* row = channel.row(channel.first_step_row() + steps[at].first);
+    for (uint32_t entry = at; entry < end; ++entry) {
+      for (uint32_t k = steps[entry].first; k < steps[entry + 1].first; ++k, row += width) {
+        const TableChannel::StepRow& step = channel.step_rows[k];
+        copy_row<width>(row, lanes.data(), frame0, frame1, step.joint, steps[entry].frame, step.frame1);
+      }
+    }
   });
   fresh = FreshFrames{steps[end - 1].frame, steps[end].frame, end};
   return true;
@@ -281,7 +295,7 @@ void Context::State::prepare_from_table(uint32_t frame) {
         *this, fresh, frame0, frame1, int32_t(frame),
         [&](size_t j) {
           with_row_width(lanes.size(), [&](auto width) {
-            copy_row<width>(channel, lanes.data(), frame0, frame1, j, frame);
+            copy_row_at<width>(channel, lanes.data(), frame0, frame1, j, frame);
           });
         },
         nothing);

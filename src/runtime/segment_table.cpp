@@ -81,7 +81,7 @@ std::span<const uint32_t> key_frames(const codec::TrackView& view) {
 // lane's frames are not the track's: what the table does not store.
 template <class Store>
 void append_row(TableChannel& channel, const Store& store, const codec::TrackView& view, uint32_t key) {
-  const std::span<const uint32_t> frames = key_frames(view);  // (as Context's copy_row writes them)
+  const std::span<const uint32_t> frames = key_frames(view);  // (as Context's copy_row_at writes them)
   const int32_t frame0 = int32_t(frames[key]), frame1 = int32_t(frames[key + 1]);
   if (*store.frame0 != frame0 || *store.frame1 != frame1)
     throw Error("segment " + std::to_string(key) + " spans frames " + std::to_string(*store.frame0) + "–" +
@@ -141,32 +141,28 @@ bool keys_by_frame(const codec::TrackView& view, uint32_t samples) {
 // What a channel of the table holds, counted before it is built (to reserve it, and
 // for SegmentTable::bytes_for).
 struct ChannelSize {
-  uint64_t rows = 0, keys_by_frame = 0, step_joints = 0, step_frames = 0;
+  uint64_t rows = 0, keys_by_frame = 0, step_rows = 0, step_frames = 0;
 };
-
-// Whether a Context can step onto a key at `frame` (TableChannel::step_frames): one
-// after frame 0 (not a constant or bind track's never).
-bool stepped_onto(uint32_t frame) { return frame > 0 && frame < uint32_t(runtime::kNeverFrame); }
 
 ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t samples) {
   ChannelSize size;
-  std::vector<uint32_t> frames;  // stepped onto
+  std::vector<uint32_t> frames;  // where segments begin after 0: at every key but a track's first and last
   for (const codec::TrackView& view : views) {
     size.rows += segments_of(view);
     if (keys_by_frame(view, samples)) size.keys_by_frame += samples - 1;
-    for (const uint32_t frame : key_frames(view))
-      if (stepped_onto(frame)) frames.push_back(frame);
+    for (uint32_t key = 1; key < segments_of(view); ++key) frames.push_back(view.frames[key]);
   }
   std::sort(frames.begin(), frames.end());
-  size.step_joints = frames.size();
+  size.step_rows = frames.size();
   const auto distinct = std::unique(frames.begin(), frames.end()) - frames.begin();
   size.step_frames = frames.empty() ? 0 : uint64_t(distinct) + 1;  // (and the end entry)
   return size;
 }
 
-// Joint j's track, its rows added from `first_row` on: its key frames and, if its
-// keys are dense, where its keys by frame start: each frame's the key of the segment
-// holding it, as codec::segment_key finds it (one pass: the frames increase).
+// Joint j's track, its rows decoded from `first_row` on (which is where its rows by
+// key start in key_rows): its key frames and, if its keys are dense, where its keys
+// by frame start: each frame's the key of the segment holding it, as
+// codec::segment_key finds it (one pass: the frames increase).
 TableChannel::Track track_rows(TableChannel& channel, uint32_t first_row, const codec::TrackView& view,
                                uint32_t samples) {
   TableChannel::Track t{first_row, TableChannel::kSearch, key_frames(view)};
@@ -181,36 +177,60 @@ TableChannel::Track track_rows(TableChannel& channel, uint32_t first_row, const 
   return t;
 }
 
-// The frames the channel's tracks have keys at, after 0, each with the joints keyed
-// there (TableChannel::step_frames), then the end entry. `size`: what it counted.
-void add_step_frames(TableChannel& channel, const ChannelSize& size) {
-  std::vector<std::pair<uint32_t, uint32_t>> keys;  // frame, joint
-  keys.reserve(size.step_joints);
-  for (uint32_t j = 0; j < channel.tracks.size(); ++j)
-    for (const uint32_t frame : channel.tracks[j].frames)
-      if (stepped_onto(frame)) keys.emplace_back(frame, j);
-  if (keys.empty()) return;
-  std::sort(keys.begin(), keys.end());
-  channel.step_frames.reserve(size.step_frames);  // (exactly: bytes_for is what it holds)
-  channel.step_joints.reserve(size.step_joints);
-  for (size_t k = 0; k < keys.size(); ++k) {
-    if (k == 0 || keys[k].first != keys[k - 1].first)
-      channel.step_frames.push_back({int32_t(keys[k].first), uint32_t(k)});
-    channel.step_joints.push_back(keys[k].second);
+// A segment begun after frame 0: where, whose, which.
+struct SteppedKey {
+  uint32_t frame = 0, joint = 0, key = 0;
+  bool operator<(const SteppedKey& o) const { return frame != o.frame ? frame < o.frame : joint < o.joint; }
+};
+
+// Moves the rows, decoded track after track (track j's from tracks[j].first_key), into
+// the order playing forward enters them (TableChannel): the first segments, then the
+// step rows; fills key_rows, step_frames and step_rows. `size`: what it counted.
+void lay_out_in_step_order(TableChannel& channel, const ChannelSize& size, uint32_t samples) {
+  std::vector<SteppedKey> stepped;
+  stepped.reserve(size.step_rows);
+  for (uint32_t j = 0; j < channel.tracks.size(); ++j) {
+    const TableChannel::Track& t = channel.tracks[j];
+    const uint32_t segments =
+        (j + 1 < channel.tracks.size() ? channel.tracks[j + 1].first_key : uint32_t(channel.rows())) -
+        t.first_key;
+    for (uint32_t key = 1; key < segments; ++key) stepped.push_back({t.frames[key], j, key});
   }
-  channel.step_frames.push_back({runtime::kNeverFrame, uint32_t(keys.size())});
+  std::sort(stepped.begin(), stepped.end());
+  const size_t width = channel.width();
+  std::vector<float> decoded = std::move(channel.values);
+  channel.values.clear();
+  channel.values.reserve(decoded.size());  // (exactly: bytes_for is what it holds)
+  channel.key_rows.assign(size.rows, 0);
+  const auto move_row = [&](uint32_t joint, uint32_t key) {
+    const size_t from = size_t(channel.tracks[joint].first_key) + key;
+    channel.key_rows[from] = uint32_t(channel.rows());
+    channel.values.insert(channel.values.end(), decoded.begin() + ptrdiff_t(from * width),
+                          decoded.begin() + ptrdiff_t((from + 1) * width));
+  };
+  for (uint32_t j = 0; j < channel.tracks.size(); ++j) move_row(j, 0);
+  if (stepped.empty()) return;
+  channel.step_frames.reserve(size.step_frames);  // (exactly: bytes_for is what it holds)
+  channel.step_rows.reserve(size.step_rows);
+  for (size_t k = 0; k < stepped.size(); ++k) {
+    const SteppedKey& s = stepped[k];
+    if (k == 0 || s.frame != stepped[k - 1].frame)
+      channel.step_frames.push_back({int32_t(s.frame), uint32_t(k)});
+    channel.step_rows.push_back({s.joint, int32_t(channel.tracks[s.joint].frames[s.key + 1])});
+    move_row(s.joint, s.key);
+  }
+  channel.step_frames.push_back({int32_t(samples - 1), uint32_t(stepped.size())});
 }
 
 template <class AddTrack>
 void add_channel(TableChannel& channel, const CompressedClip& clip, const char* kind,
                  const std::vector<codec::TrackView>& views, AddTrack add_track) {
   const ChannelSize size = channel_size(views, clip.num_samples);
-  if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch ||
-      size.step_joints >= TableChannel::kSearch)
+  if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch)
     throw Error("segment table of clip '" + clip.name + "': more " + kind + " segments or frames than it " +
                 "can index (2^32)");
-  channel.values.reserve(size.rows * channel.width());  // (exactly: bytes_for is what it holds)
-  channel.key_at_frame.reserve(size.keys_by_frame);
+  channel.values.reserve(size.rows * channel.width());
+  channel.key_at_frame.reserve(size.keys_by_frame);  // (exactly: bytes_for is what it holds)
   channel.tracks.reserve(views.size());
   for (size_t j = 0; j < views.size(); ++j) {
     const uint32_t first_row = uint32_t(channel.rows());
@@ -222,7 +242,7 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
                   ": " + e.what());
     }
   }
-  add_step_frames(channel, size);
+  lay_out_in_step_order(channel, size, clip.num_samples);
 }
 
 // The bytes a table with these channel sizes holds (SegmentTable::bytes).
@@ -231,8 +251,9 @@ size_t table_bytes(const std::array<ChannelSize, 3>& sizes, const std::array<siz
   size_t bytes = sizeof(SegmentTable::Rows);
   for (size_t c = 0; c < 3; ++c)
     bytes += sizes[c].rows * widths[c] * sizeof(float) + sizes[c].keys_by_frame * sizeof(uint32_t) +
-             joints * sizeof(TableChannel::Track) + widths[c] +
-             sizes[c].step_frames * sizeof(TableChannel::StepFrame) + sizes[c].step_joints * sizeof(uint32_t);
+             sizes[c].rows * sizeof(uint32_t) + joints * sizeof(TableChannel::Track) + widths[c] +
+             sizes[c].step_frames * sizeof(TableChannel::StepFrame) +
+             sizes[c].step_rows * sizeof(TableChannel::StepRow);
   return bytes;
 }
 
@@ -292,9 +313,10 @@ size_t SegmentTable::bytes() const {
   size_t bytes = sizeof(Rows);
   for (const runtime::TableChannel* c : {&r.rotation, &r.translation, &r.scale})
     bytes += c->values.capacity() * sizeof(float) + c->key_at_frame.capacity() * sizeof(uint32_t) +
+             c->key_rows.capacity() * sizeof(uint32_t) +
              c->tracks.capacity() * sizeof(runtime::TableChannel::Track) + c->slots.capacity() +
              c->step_frames.capacity() * sizeof(runtime::TableChannel::StepFrame) +
-             c->step_joints.capacity() * sizeof(uint32_t);
+             c->step_rows.capacity() * sizeof(runtime::TableChannel::StepRow);
   return bytes;
 }
 

@@ -31,10 +31,17 @@ inline std::array<float*, kVectorLaneStreams> lane_streams(const VectorStore& v)
 }
 
 // One channel (rotations, translations or scales) of a clip: each track's segments,
-// one row each, joint after joint. A row is `slots.size()` floats, the lane values of
-// the streams `slots` names: those the table's decoder variant reads. A segment's
-// frames are its track's key frames (key, key + 1), or 0 and never for a constant
-// or bind track.
+// one row each. A row is `slots.size()` floats, the lane values of the streams
+// `slots` names: those the table's decoder variant reads. A segment's frames are its
+// track's key frames (key, key + 1), or 0 and never for a constant or bind track.
+//
+// The rows are laid out in the order forward playback enters them: first every
+// track's first segment (row j: joint j's), then the segments entered at each key
+// frame after 0, frame after frame, joint after joint (step_frames), so that stepping
+// from one key frame to the next reads the rows, the joints and the frames it copies
+// one after the other, as a stream, with no key looked up. key_rows gives the row of
+// any (track, key) for the other accesses.
+//
 // An animated track with a key every few frames also has the key of each frame it
 // can be sampled at (0 … the clip's samples − 2: runtime/frame_position.h), so that
 // finding a segment is one load, not a search; one with sparser keys (whose frames
@@ -44,7 +51,7 @@ struct TableChannel {
   static constexpr uint32_t kSearch = UINT32_MAX;  // search the track's frames
   static constexpr uint32_t kMaxFramesPerRow = 4;
   struct Track {
-    uint32_t first_row = 0;            // its rows start here
+    uint32_t first_key = 0;            // its rows by key start here in key_rows
     uint32_t frame_keys = kSearch;     // its keys by frame start here in key_at_frame
     std::span<const uint32_t> frames;  // its key frames (constant and bind tracks: kOneSegment)
   };
@@ -54,22 +61,30 @@ struct TableChannel {
   static constexpr uint32_t kOneSegment[2] = {0, uint32_t(kNeverFrame)};
   // Playing forward onto or a few frames past the frame where a Context's window of
   // fresh frames ends (the next frame some track has a key at), the stale lanes are
-  // exactly the tracks with a key from that frame to the one played: step_frames lists
-  // the key frames (after 0, increasing), each with its joints in step_joints[first,
-  // the next entry's first), so that no lane is searched; an end entry at kNeverFrame
-  // follows. One entry a key: the memory stays proportional to the keys.
+  // exactly the tracks with a key from that frame to the one played. step_frames lists
+  // the frames after 0 where some segment begins (a track's last key begins none), in
+  // increasing order, each with the segments begun there in step_rows[first, the next
+  // entry's first); an end entry at the clip's last frame (where every animated
+  // segment ends) follows. Step row k is row first_step_row() + k.
   struct StepFrame {
     int32_t frame = 0;
-    uint32_t first = 0;  // in step_joints
+    uint32_t first = 0;  // in step_rows
+  };
+  struct StepRow {
+    uint32_t joint = 0;
+    int32_t frame1 = 0;  // where the segment ends (it begins at its StepFrame's frame)
   };
   std::vector<uint8_t> slots;          // the stream of each value of a row
   std::vector<float> values;           // the rows, slots.size() values each
+  std::vector<uint32_t> key_rows;      // each track's rows, key after key (Track::first_key)
   std::vector<uint32_t> key_at_frame;  // dense animated tracks': the key of each frame
   std::vector<Track> tracks;           // one per joint
-  std::vector<StepFrame> step_frames;  // (empty if no track has a key after frame 0)
-  std::vector<uint32_t> step_joints;
+  std::vector<StepFrame> step_frames;  // (empty if no segment begins after frame 0)
+  std::vector<StepRow> step_rows;
   size_t width() const { return slots.size(); }
   size_t rows() const { return values.size() / slots.size(); }
+  // Rows before the step rows: one per track, its first segment.
+  size_t first_step_row() const { return tracks.size(); }
   // The key of track t's segment holding `frame` (at most the clip's samples − 2).
   uint32_t key(const Track& t, uint32_t frame) const {
     if (t.frame_keys != kSearch) return key_at_frame[size_t(t.frame_keys) + frame];
@@ -81,9 +96,8 @@ struct TableChannel {
                                      [](const StepFrame& k, int32_t f) { return k.frame < f; });
     return uint32_t(it - step_frames.begin());
   }
-  const float* row(const Track& t, uint32_t key) const {
-    return values.data() + (size_t(t.first_row) + key) * slots.size();
-  }
+  const float* row(size_t index) const { return values.data() + index * slots.size(); }
+  const float* row(const Track& t, uint32_t key) const { return row(key_rows[size_t(t.first_key) + key]); }
 };
 
 }  // namespace runtime
