@@ -6,9 +6,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <random>
 #include <vector>
 
+#include "runtime/frame_position.h"
 #include "runtime_test_clips.h"
 #include "vela/error.h"
 #include "vela/runtime.h"
@@ -115,6 +117,31 @@ TEST(RuntimeContext, CachedSegmentsNeverChangeTheResult) {
       EXPECT_TRUE(same_bits(a, b));
     }
   }
+}
+
+// Where a time falls: whole frames exactly, the end of the clip as the last segment at
+// frac 1, times before the start, NaN and times past the end clamped.
+TEST(RuntimeContext, FramePositionsClampAndSplitTimes) {
+  CompressedClip clip;
+  clip.num_samples = 11;
+  clip.sample_rate = 30;
+  const auto at = [&](double time) { return runtime::frame_position(clip, time); };
+  const double inf = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(at(3.0 / 30).frame, 3u);
+  EXPECT_NEAR(at(3.0 / 30).frac, 0.0, 1e-12);
+  EXPECT_EQ(at(3.25 / 30).frame, 3u);
+  EXPECT_NEAR(at(3.25 / 30).frac, 0.25, 1e-12);
+  for (const double end : {10.0 / 30, 99.0, inf}) {
+    EXPECT_EQ(at(end).frame, 9u) << end;
+    EXPECT_EQ(at(end).frac, 1.0) << end;
+  }
+  for (const double start : {0.0, -0.0, -1.0, -inf, std::numeric_limits<double>::quiet_NaN()}) {
+    EXPECT_EQ(at(start).frame, 0u) << start;
+    EXPECT_EQ(at(start).frac, 0.0) << start;
+  }
+  clip.num_samples = 1;  // one sample: always it
+  EXPECT_EQ(at(5.0).frame, 0u);
+  EXPECT_EQ(at(5.0).frac, 0.0);
 }
 
 TEST(RuntimeContext, JointCountsThatAreNotMultiplesOfTheWidth) {

@@ -2,7 +2,6 @@
 // double, and shared by the kernels and the reference so both see the same u.
 #pragma once
 
-#include <cmath>
 #include <cstdint>
 
 #include "vela/compressed_clip.h"
@@ -15,12 +14,14 @@ struct FramePosition {
 };
 
 // f = clamp(t·rate, 0, n − 1); frame = floor(f) clamped to n − 2 (n ≥ 2); frac = f − frame.
-// NaN and negative times play the first sample.
+// NaN and negative times play the first sample. (Once per pose, before the kernel:
+// no libm call. f > 0 there, so truncation is floor.)
 inline FramePosition frame_position(const CompressedClip& clip, double time) {
-  if (clip.num_samples < 2 || !(time > 0)) return {};
+  const double scaled = time * clip.sample_rate;
+  if (clip.num_samples < 2 || !(scaled > 0)) return {};
   const double last = double(clip.num_samples - 1);
-  const double f = std::fmin(time * clip.sample_rate, last);
-  uint32_t frame = uint32_t(std::floor(f));
+  const double f = scaled < last ? scaled : last;
+  uint32_t frame = uint32_t(f);
   if (frame > clip.num_samples - 2) frame = clip.num_samples - 2;
   return {frame, f - double(frame)};
 }

@@ -19,14 +19,14 @@ static_assert(sizeof(Transformf) == 10 * sizeof(float), "the kernels write Trans
 void sample(Context& context, double time, const PoseSoA& out) {
   Context::State& s = context.state();
   if (out.capacity < s.joints) too_small(s, "PoseSoA capacity", out.capacity);
-  float* const streams[10] = {out.rotation[0],    out.rotation[1],    out.rotation[2],    out.rotation[3],
-                              out.translation[0], out.translation[1], out.translation[2], out.scale[0],
-                              out.scale[1],       out.scale[2]};
-  for (float* p : streams)
-    if (!p && s.joints) throw Error("sample: a PoseSoA stream is null");
-  s.prepare(time);
-  for (int k = 0; k < 10; ++k) s.args.soa[k] = streams[k];
+  float** const soa = s.args.soa;  // (the kernel's order: rotation, translation, scale)
+  for (int k = 0; k < 4; ++k) soa[k] = out.rotation[k];
+  for (int k = 0; k < 3; ++k) soa[4 + k] = out.translation[k], soa[7 + k] = out.scale[k];
+  bool any_null = false;  // (no branch per stream)
+  for (int k = 0; k < 10; ++k) any_null |= soa[k] == nullptr;
+  if (any_null && s.joints) throw Error("sample: a PoseSoA stream is null");
   s.args.aos = nullptr;
+  s.prepare(time);
   s.kernels->soa[size_t(s.variant)](s.args);
 }
 
