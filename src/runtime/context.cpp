@@ -310,6 +310,9 @@ void Context::State::prepare(double time) {
   const int32_t frame = int32_t(pos.frame);
   args.frame = frame;
   args.frac = float(pos.frac);
+  const bool all_fresh =
+      fresh_rotation.contains(frame) && fresh_translation.contains(frame) && fresh_scale.contains(frame);
+  if (all_fresh) return;  // (most poses: no lane is stale, nothing else to do)
   if (table) return prepare_from_table(pos.frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
   const auto flush_crossings = [&] { crossings->flush(*kernels, rotation); };
