@@ -20,13 +20,15 @@ namespace vela {
 // the key pose and q ⊗ axis, and the rate, 36 bytes a rotation segment;
 // straightforward: the pose, the axis and the rate, 32; expmap 24; keyframe 36;
 // translations and scales 24), computed once by the Context's own code; the
-// segments' frames are the track's key frames. It also lists, for each frame some
-// track has a key at, the joints keyed there, so that playing forward finds the
-// lanes to refresh without searching them. A Context given the table copies a row
-// where it would decode a key: poses are bit for bit the same, on any ISA. The
-// price is memory: bytes(), several times the compressed clip (about 46 bytes a
-// key; the README's "Segment tables" has the figures of the shared clips), though
-// still a fraction of the raw clip.
+// segments' frames are the track's key frames. It also lists, for each frame where
+// some track's segment begins, the joints whose segments begin there, and keeps
+// those rows in that order, so that playing forward finds the lanes to refresh
+// without searching them and reads their rows one after the other. A Context given
+// the table copies a row where it would decode a key: poses are bit for bit the
+// same, on any ISA. The price is memory: bytes(), several times the compressed clip
+// (about 54 bytes a key with a slerp180 variant, 43 with expmap, on the shared
+// clips; the README's "Segment tables" has their figures), though still a fraction
+// of the raw clip.
 //
 // Build one per clip (and variant), once, and give it to that clip's Contexts: any
 // number of them, on any threads (it is never written after construction). A
