@@ -131,6 +131,8 @@ TEST(RuntimeContext, FramePositionsClampAndSplitTimes) {
   EXPECT_NEAR(at(3.0 / 30).frac, 0.0, 1e-12);
   EXPECT_EQ(at(3.25 / 30).frame, 3u);
   EXPECT_NEAR(at(3.25 / 30).frac, 0.25, 1e-12);
+  EXPECT_EQ(at(9.5 / 30).frame, 9u);  // inside the last segment
+  EXPECT_NEAR(at(9.5 / 30).frac, 0.5, 1e-12);
   for (const double end : {10.0 / 30, 99.0, inf}) {
     EXPECT_EQ(at(end).frame, 9u) << end;
     EXPECT_EQ(at(end).frac, 1.0) << end;
@@ -139,6 +141,11 @@ TEST(RuntimeContext, FramePositionsClampAndSplitTimes) {
     EXPECT_EQ(at(start).frame, 0u) << start;
     EXPECT_EQ(at(start).frac, 0.0) << start;
   }
+  for (const double rate : {0.0, -30.0, std::numeric_limits<double>::quiet_NaN()}) {  // (refused on load)
+    clip.sample_rate = rate;
+    for (const double t : {0.5, -0.5, inf}) EXPECT_EQ(at(t).frame, 0u) << rate << " " << t;
+  }
+  clip.sample_rate = 30;
   clip.num_samples = 1;  // one sample: always it
   EXPECT_EQ(at(5.0).frame, 0u);
   EXPECT_EQ(at(5.0).frac, 0.0);

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
 #include <map>
 #include <optional>
 #include <random>
@@ -184,7 +185,7 @@ void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t s
   for (uint32_t j = 0; j < channel.tracks.size(); ++j) {
     const std::span<const uint32_t> frames = channel.tracks[j].frames;
     for (uint32_t key = 1; key + 1 < frames.size(); ++key)
-      if (frames[key] < uint32_t(runtime::kNeverFrame)) begun[int32_t(frames[key])].emplace_back(j, key);
+      begun[int32_t(frames[key])].emplace_back(j, key);  // (constant tracks: none)
   }
   if (begun.empty()) {
     EXPECT_TRUE(channel.step_frames.empty()) << what;
@@ -212,7 +213,7 @@ void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t s
   EXPECT_EQ(channel.step_frames.back().first, channel.step_rows.size()) << what;
   // The first segments come first, joint after joint; every row is some key's, once.
   for (uint32_t j = 0; j < channel.tracks.size(); ++j)
-    EXPECT_EQ(channel.row(channel.tracks[j], 0), channel.row(j));
+    EXPECT_EQ(channel.row(channel.tracks[j], 0), channel.row(j)) << what << " joint " << j;
   std::vector<uint32_t> rows = channel.key_rows;
   std::sort(rows.begin(), rows.end());
   for (size_t r = 0; r < rows.size(); ++r) ASSERT_EQ(rows[r], r) << what;
@@ -365,6 +366,40 @@ TEST(SegmentTable, ContextsCheckTheVariantAndTimingChecksTheClip) {
 
 // A corrupt track: the table fails to build, naming the clip and the joint; or,
 // where it builds, it plays exactly as decoding does.
+// The layout needs key frames from 0 to the last frame, increasing (what a loaded file
+// has): a clip built otherwise is refused by name, before and while building.
+TEST(SegmentTable, RefusesKeyFramesThatDoNotIncreaseToTheLastFrame) {
+  const CompressedClip& good = testing::compressed_synthetic(Codec::velocity_chained, 5, 90);
+  const runtime::TrackViews views = runtime::validated_track_views(good);
+  size_t joint = 0;
+  while (joint < views.rotation.size() && (views.rotation[joint].header.kind != TrackKind::animated ||
+                                           views.rotation[joint].frames.size() < 4))
+    ++joint;
+  ASSERT_LT(joint, views.rotation.size()) << "no rotation track with 4 keys";
+  const size_t first = size_t(views.rotation[joint].frames.data() - good.key_frames.data());
+  const size_t keys = views.rotation[joint].frames.size();
+  const auto expect_refused = [&](const CompressedClip& bad, const std::string& message) {
+    for (const auto& attempt :
+         {std::function<void()>([&] { SegmentTable table(bad); }),
+          std::function<void()>([&] { (void)SegmentTable::bytes_for(bad, bad.variant); })}) {
+      try {
+        attempt();
+        ADD_FAILURE() << "accepted: " << message;
+      } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("joint " + std::to_string(joint) + " rotation"), std::string::npos) << what;
+        EXPECT_NE(what.find(message), std::string::npos) << what;
+      }
+    }
+  };
+  CompressedClip repeated = good;
+  repeated.key_frames[first + 2] = repeated.key_frames[first + 1];
+  expect_refused(repeated, "does not follow key 1");
+  CompressedClip short_end = good;
+  short_end.key_frames[first + keys - 1] -= 1;
+  expect_refused(short_end, "not from 0 to the last frame");
+}
+
 TEST(SegmentTable, ACorruptTrackFailsTheBuildOrPlaysAsWithoutIt) {
   const auto build = [](const CompressedClip& clip) { return SegmentTable(clip); };
   const auto play = [](const CompressedClip& clip, const SegmentTable& table, size_t bit) {

@@ -20,8 +20,8 @@ namespace vela {
 // the key pose and q ⊗ axis, and the rate, 36 bytes a rotation segment;
 // straightforward: the pose, the axis and the rate, 32; expmap 24; keyframe 36;
 // translations and scales 24), computed once by the Context's own code; the
-// segments' frames are the track's key frames. It also lists, for each frame where
-// some track's segment begins, the joints whose segments begin there, and keeps
+// segments' frames are the track's key frames. It also lists, for each frame after 0
+// where some track's segment begins, the joints whose segments begin there, and keeps
 // those rows in that order, so that playing forward finds the lanes to refresh
 // without searching them and reads their rows one after the other. A Context given
 // the table copies a row where it would decode a key: poses are bit for bit the

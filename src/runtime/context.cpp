@@ -142,7 +142,8 @@ bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, 
   uint32_t at = fresh.until_step;  // (stepping on: the next entry; after a search, looked up once)
   if (!is_until_entry(at)) at = channel.step_frame_index(fresh.until);
   if (!is_until_entry(at)) return false;
-  uint32_t end = at;  // (at most kMaxSteppedFrames entries; the end entry, at the last frame, stops it)
+  uint32_t end = at;  // (at most kMaxSteppedFrames entries; the end entry, at the last frame, or the
+                      // guard stops it)
   while (size_t(end) + 1 < steps.size() && steps[end].frame <= int32_t(frame)) ++end;
   with_row_width(lanes.size(), [&](auto width) {
     const float* row = channel.row(channel.first_step_row() + steps[at].first);

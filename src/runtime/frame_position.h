@@ -14,11 +14,12 @@ struct FramePosition {
 };
 
 // f = clamp(t·rate, 0, n − 1); frame = floor(f) clamped to n − 2 (n ≥ 2); frac = f − frame.
-// NaN and negative times play the first sample. (Once per pose, before the kernel:
-// no libm call. f > 0 there, so truncation is floor.)
+// NaN and negative times play the first sample (as does any time with a rate that is
+// not positive: the loader refuses one). Once per pose, before the kernel: no libm
+// call; f > 0 there, so truncation is floor.
 inline FramePosition frame_position(const CompressedClip& clip, double time) {
   const double scaled = time * clip.sample_rate;
-  if (clip.num_samples < 2 || !(scaled > 0)) return {};
+  if (clip.num_samples < 2 || !(time > 0) || !(scaled > 0)) return {};  // (a rate ≤ 0 or NaN: the first too)
   const double last = double(clip.num_samples - 1);
   const double f = scaled < last ? scaled : last;
   uint32_t frame = uint32_t(f);

@@ -6,6 +6,7 @@
 #include <array>
 #include <cstring>
 #include <optional>
+#include <span>
 #include <string>
 #include <utility>
 #include <vector>
@@ -180,7 +181,10 @@ TableChannel::Track track_rows(TableChannel& channel, uint32_t first_row, const 
 // A segment begun after frame 0: where, whose, which.
 struct SteppedKey {
   uint32_t frame = 0, joint = 0, key = 0;
-  bool operator<(const SteppedKey& o) const { return frame != o.frame ? frame < o.frame : joint < o.joint; }
+  bool operator<(const SteppedKey& o) const {
+    if (frame != o.frame) return frame < o.frame;
+    return joint != o.joint ? joint < o.joint : key < o.key;
+  }
 };
 
 // Moves the rows, decoded track after track (track j's from tracks[j].first_key), into
@@ -222,9 +226,40 @@ void lay_out_in_step_order(TableChannel& channel, const ChannelSize& size, uint3
   channel.step_frames.push_back({int32_t(samples - 1), uint32_t(stepped.size())});
 }
 
+// The layout (rows by the frame their segment begins, the end entry at the last frame)
+// needs an animated track's key frames to increase from 0 to the clip's last frame, as
+// a loaded file's do (io/vela_file.cpp); a clip built otherwise is refused here.
+void check_key_frames(const codec::TrackView& view, uint32_t samples) {
+  if (view.header.kind != TrackKind::animated || view.frames.size() < 2) return;
+  const std::span<const uint32_t> f = view.frames;
+  if (f.front() != 0 || f.back() + 1 != samples)
+    throw Error("key frames run from " + std::to_string(f.front()) + " to " + std::to_string(f.back()) +
+                ", not from 0 to the last frame, " + std::to_string(samples - 1));
+  for (size_t k = 1; k < f.size(); ++k)
+    if (f[k] <= f[k - 1])
+      throw Error("key " + std::to_string(k) + " at frame " + std::to_string(f[k]) + " does not follow key " +
+                  std::to_string(k - 1) + " at frame " + std::to_string(f[k - 1]));
+}
+
+[[noreturn]] void fail_track(const CompressedClip& clip, size_t joint, const char* kind, const Error& e) {
+  throw Error("segment table of clip '" + clip.name + "', joint " + std::to_string(joint) + " " + kind +
+              ": " + e.what());
+}
+
+void check_channel(const CompressedClip& clip, const char* kind, const std::vector<codec::TrackView>& views) {
+  for (size_t j = 0; j < views.size(); ++j) {
+    try {
+      check_key_frames(views[j], clip.num_samples);
+    } catch (const Error& e) {
+      fail_track(clip, j, kind, e);
+    }
+  }
+}
+
 template <class AddTrack>
 void add_channel(TableChannel& channel, const CompressedClip& clip, const char* kind,
                  const std::vector<codec::TrackView>& views, AddTrack add_track) {
+  check_channel(clip, kind, views);
   const ChannelSize size = channel_size(views, clip.num_samples);
   if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch)
     throw Error("segment table of clip '" + clip.name + "': more " + kind + " segments or frames than it " +
@@ -238,8 +273,7 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
       add_track(j);
       channel.tracks.push_back(track_rows(channel, first_row, views[j], clip.num_samples));
     } catch (const Error& e) {
-      throw Error("segment table of clip '" + clip.name + "', joint " + std::to_string(j) + " " + kind +
-                  ": " + e.what());
+      fail_track(clip, j, kind, e);
     }
   }
   lay_out_in_step_order(channel, size, clip.num_samples);
@@ -296,6 +330,9 @@ const SegmentTable::Rows& SegmentTable::rows() const {
 size_t SegmentTable::bytes_for(const CompressedClip& clip, Variant variant) {
   check_variant(clip, variant);
   const runtime::TrackViews views = runtime::validated_track_views(clip);  // throws on a malformed clip
+  check_channel(clip, "rotation", views.rotation);
+  check_channel(clip, "translation", views.translation);
+  check_channel(clip, "scale", views.scale);
   const uint32_t n = clip.num_samples;
   return table_bytes(
       {channel_size(views.rotation, n), channel_size(views.translation, n), channel_size(views.scale, n)},

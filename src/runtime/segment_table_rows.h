@@ -60,12 +60,13 @@ struct TableChannel {
   // them as they are.)
   static constexpr uint32_t kOneSegment[2] = {0, uint32_t(kNeverFrame)};
   // Playing forward onto or a few frames past the frame where a Context's window of
-  // fresh frames ends (the next frame some track has a key at), the stale lanes are
-  // exactly the tracks with a key from that frame to the one played. step_frames lists
+  // fresh frames ends (the next frame where some segment begins), the stale lanes are
+  // exactly the tracks with a segment begun from that frame to the one played. step_frames lists
   // the frames after 0 where some segment begins (a track's last key begins none), in
   // increasing order, each with the segments begun there in step_rows[first, the next
   // entry's first); an end entry at the clip's last frame (where every animated
-  // segment ends) follows. Step row k is row first_step_row() + k.
+  // track's last segment ends: SegmentTable checks the key frames) follows. Step row k is row
+  // first_step_row() + k.
   struct StepFrame {
     int32_t frame = 0;
     uint32_t first = 0;  // in step_rows
