@@ -38,7 +38,8 @@ class SegmentTable {
  public:
   // Decodes every track of `clip`, which must outlive the table and not change, for
   // `variant` (default: the clip's). Throws vela::Error if the variant cannot play the
-  // clip's codec, or naming the clip and the joint if a track is corrupt.
+  // clip's codec, or naming the clip and the joint if a track is corrupt or its key
+  // frames do not increase from 0 to the clip's last frame (as every loaded file's do).
   explicit SegmentTable(const CompressedClip& clip);
   SegmentTable(const CompressedClip& clip, Variant variant);
   // (A table refers to its clip: not to a temporary.)
