@@ -147,11 +147,14 @@ bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, 
   while (size_t(end) + 1 < steps.size() && steps[end].frame <= int32_t(frame)) ++end;
   with_row_width(lanes.size(), [&](auto width) {
     const float* row = channel.row(channel.first_step_row() + steps[at].first);
+    const TableChannel::StepRow* step_rows = channel.step_rows.data();
     for (uint32_t entry = at; entry < end; ++entry) {
-      for (uint32_t k = steps[entry].first; k < steps[entry + 1].first; ++k, row += width) {
-        const TableChannel::StepRow& step = channel.step_rows[k];
-        copy_row<width>(row, lanes.data(), frame0, frame1, step.joint, steps[entry].frame, step.frame1);
-      }
+      // (Locals: the frames' int stores could alias the entries, which would then be
+      // reloaded after every row.)
+      const int32_t from = steps[entry].frame;
+      const uint32_t stop = steps[entry + 1].first;
+      for (uint32_t k = steps[entry].first; k < stop; ++k, row += width)
+        copy_row<width>(row, lanes.data(), frame0, frame1, step_rows[k].joint, from, step_rows[k].frame1);
     }
   });
   fresh = FreshFrames{steps[end - 1].frame, steps[end].frame, end};
