@@ -78,10 +78,12 @@ std::span<const uint32_t> key_frames(const codec::TrackView& view) {
                                                  : std::span<const uint32_t>(TableChannel::kOneSegment);
 }
 
-// Appends the row `store` (one lane, written for segment `key`) holds. Throws if the
-// lane's frames are not the track's: what the table does not store.
+// Writes the row `store` (one lane, written for segment `key` of track t) holds into
+// its place (key_rows). Throws if the lane's frames are not the track's: what the
+// table does not store.
 template <class Store>
-void append_row(TableChannel& channel, const Store& store, const codec::TrackView& view, uint32_t key) {
+void write_row(TableChannel& channel, const Store& store, const codec::TrackView& view,
+               const TableChannel::Track& t, uint32_t key) {
   const std::span<const uint32_t> frames = key_frames(view);  // (as Context's copy_row_at writes them)
   const int32_t frame0 = int32_t(frames[key]), frame1 = int32_t(frames[key + 1]);
   if (*store.frame0 != frame0 || *store.frame1 != frame1)
@@ -89,7 +91,8 @@ void append_row(TableChannel& channel, const Store& store, const codec::TrackVie
                 std::to_string(*store.frame1) + ", not its keys' " + std::to_string(frame0) + "–" +
                 std::to_string(frame1));
   const auto streams = runtime::lane_streams(store);
-  for (uint8_t s : channel.slots) channel.values.push_back(streams[s][0]);
+  float* row = channel.values.data() + size_t(channel.key_rows[size_t(t.first_key) + key]) * channel.width();
+  for (uint8_t s : channel.slots) *row++ = streams[s][0];
 }
 
 // Segments of a track: one per key but the last; a constant or bind track has one
@@ -99,7 +102,8 @@ uint32_t segments_of(const codec::TrackView& view) {
   return animated ? uint32_t(view.frames.size() - 1) : 1;
 }
 
-void add_rotation_track(TableChannel& channel, Codec codec, const codec::TrackView& view, const Quatd& bind) {
+void add_rotation_track(TableChannel& channel, const TableChannel::Track& t, Codec codec,
+                        const codec::TrackView& view, const Quatd& bind) {
   RotationLane lane;
   runtime::RotationStore store = lane.store();
   if (runtime::chained_animated(view)) {  // as the Context's cursors walk
@@ -107,7 +111,7 @@ void add_rotation_track(TableChannel& channel, Codec codec, const codec::TrackVi
     for (uint32_t key = 0; key < segments_of(view); ++key) {
       codec::move_cursor(view, key, cursor);
       runtime::write_chained_rotation(store, 0, view, *cursor);
-      append_row(channel, store, view, key);
+      write_row(channel, store, view, t, key);
     }
     return;
   }
@@ -115,11 +119,12 @@ void add_rotation_track(TableChannel& channel, Codec codec, const codec::TrackVi
   for (uint32_t key = 0; key < segments_of(view); ++key) {
     runtime::fetch_rotation(view, bind, view.frames.empty() ? 0 : view.frames[key], cache);
     runtime::write_rotation(store, codec, 0, cache.segment);
-    append_row(channel, store, view, key);
+    write_row(channel, store, view, t, key);
   }
 }
 
-void add_vector_track(TableChannel& channel, const codec::TrackView& view, const Vec3d& bind) {
+void add_vector_track(TableChannel& channel, const TableChannel::Track& t, const codec::TrackView& view,
+                      const Vec3d& bind) {
   VectorLane lane;
   runtime::VectorStore store = lane.store();
   std::optional<codec::VectorChainCursor> cursor;  // (velocity_chained: walked key after key)
@@ -128,7 +133,7 @@ void add_vector_track(TableChannel& channel, const codec::TrackView& view, const
   for (uint32_t key = 0; key < segments_of(view); ++key) {
     runtime::fetch_vector(view, bind, view.frames.empty() ? 0 : view.frames[key], cache);
     runtime::write_vector(store, 0, cache.segment);
-    append_row(channel, store, view, key);
+    write_row(channel, store, view, t, key);
   }
 }
 
@@ -160,13 +165,13 @@ ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t sa
   return size;
 }
 
-// Joint j's track, its rows decoded from `first_row` on (which is where its rows by
-// key start in key_rows): its key frames and, if its keys are dense, where its keys
-// by frame start: each frame's the key of the segment holding it, as
-// codec::segment_key finds it (one pass: the frames increase).
-TableChannel::Track track_rows(TableChannel& channel, uint32_t first_row, const codec::TrackView& view,
+// A track whose keys' rows are listed from `first_key` on in key_rows: its key frames
+// and, if its keys are dense, where its keys by frame start: each frame's the key of
+// the segment holding it, as codec::segment_key finds it (one pass: the frames
+// increase).
+TableChannel::Track track_rows(TableChannel& channel, uint32_t first_key, const codec::TrackView& view,
                                uint32_t samples) {
-  TableChannel::Track t{first_row, TableChannel::kSearch, key_frames(view)};
+  TableChannel::Track t{first_key, TableChannel::kSearch, key_frames(view)};
   if (!keys_by_frame(view, samples)) return t;
   t.frame_keys = uint32_t(channel.key_at_frame.size());
   const std::span<const uint32_t> frames = view.frames;
@@ -187,41 +192,31 @@ struct SteppedKey {
   }
 };
 
-// Moves the rows, decoded track after track (track j's from tracks[j].first_key), into
-// the order playing forward enters them (TableChannel): the first segments, then the
-// step rows; fills key_rows, step_frames and step_rows. `size`: what it counted.
+// The order playing forward enters the rows (TableChannel), from the tracks' key
+// frames alone: key_rows, step_frames and step_rows. Track j's keys start at
+// tracks[j].first_key in key_rows. `size`: what channel_size counted.
 void lay_out_in_step_order(TableChannel& channel, const ChannelSize& size, uint32_t samples) {
   std::vector<SteppedKey> stepped;
   stepped.reserve(size.step_rows);
-  for (uint32_t j = 0; j < channel.tracks.size(); ++j) {
+  const uint32_t tracks = uint32_t(channel.tracks.size());
+  for (uint32_t j = 0; j < tracks; ++j) {
     const TableChannel::Track& t = channel.tracks[j];
-    const uint32_t segments =
-        (j + 1 < channel.tracks.size() ? channel.tracks[j + 1].first_key : uint32_t(channel.rows())) -
-        t.first_key;
-    for (uint32_t key = 1; key < segments; ++key) stepped.push_back({t.frames[key], j, key});
+    const uint32_t end = j + 1 < tracks ? channel.tracks[j + 1].first_key : uint32_t(size.rows);
+    for (uint32_t key = 1; key < end - t.first_key; ++key) stepped.push_back({t.frames[key], j, key});
   }
   std::sort(stepped.begin(), stepped.end());
-  const size_t width = channel.width();
-  std::vector<float> decoded = std::move(channel.values);
-  channel.values.clear();
-  channel.values.reserve(decoded.size());  // (exactly: bytes_for is what it holds)
-  channel.key_rows.assign(size.rows, 0);
-  const auto move_row = [&](uint32_t joint, uint32_t key) {
-    const size_t from = size_t(channel.tracks[joint].first_key) + key;
-    channel.key_rows[from] = uint32_t(channel.rows());
-    channel.values.insert(channel.values.end(), decoded.begin() + ptrdiff_t(from * width),
-                          decoded.begin() + ptrdiff_t((from + 1) * width));
-  };
-  for (uint32_t j = 0; j < channel.tracks.size(); ++j) move_row(j, 0);
+  channel.key_rows.assign(size.rows, 0);  // (exactly: bytes_for is what it holds)
+  for (uint32_t j = 0; j < tracks; ++j) channel.key_rows[channel.tracks[j].first_key] = j;  // first segments
   if (stepped.empty()) return;
-  channel.step_frames.reserve(size.step_frames);  // (exactly: bytes_for is what it holds)
+  channel.step_frames.reserve(size.step_frames);
   channel.step_rows.reserve(size.step_rows);
   for (size_t k = 0; k < stepped.size(); ++k) {
     const SteppedKey& s = stepped[k];
     if (k == 0 || s.frame != stepped[k - 1].frame)
       channel.step_frames.push_back({int32_t(s.frame), uint32_t(k)});
     channel.step_rows.push_back({s.joint, int32_t(channel.tracks[s.joint].frames[s.key + 1])});
-    move_row(s.joint, s.key);
+    channel.key_rows[size_t(channel.tracks[s.joint].first_key) + s.key] =
+        uint32_t(channel.first_step_row() + k);
   }
   channel.step_frames.push_back({int32_t(samples - 1), uint32_t(stepped.size())});
 }
@@ -264,19 +259,22 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
   if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch)
     throw Error("segment table of clip '" + clip.name + "': more " + kind + " segments or frames than it " +
                 "can index (2^32)");
-  channel.values.reserve(size.rows * channel.width());
   channel.key_at_frame.reserve(size.keys_by_frame);  // (exactly: bytes_for is what it holds)
   channel.tracks.reserve(views.size());
+  uint32_t first_key = 0;
+  for (const codec::TrackView& view : views) {
+    channel.tracks.push_back(track_rows(channel, first_key, view, clip.num_samples));
+    first_key += segments_of(view);
+  }
+  lay_out_in_step_order(channel, size, clip.num_samples);
+  channel.values.assign(size.rows * channel.width(), 0.0f);  // (then each row written in its place)
   for (size_t j = 0; j < views.size(); ++j) {
-    const uint32_t first_row = uint32_t(channel.rows());
     try {
       add_track(j);
-      channel.tracks.push_back(track_rows(channel, first_row, views[j], clip.num_samples));
     } catch (const Error& e) {
       fail_track(clip, j, kind, e);
     }
   }
-  lay_out_in_step_order(channel, size, clip.num_samples);
 }
 
 // The bytes a table with these channel sizes holds (SegmentTable::bytes).
@@ -311,12 +309,13 @@ SegmentTable::SegmentTable(const CompressedClip& clip, Variant variant) : rows_(
   r.translation.slots = r.scale.slots = std::vector<uint8_t>(kVectorSlots.begin(), kVectorSlots.end());
   const std::vector<Transformd>& bind = clip.skeleton.bind_pose;
   add_channel(r.rotation, clip, "rotation", views.rotation, [&](size_t j) {
-    add_rotation_track(r.rotation, clip.codec, views.rotation[j], bind[j].rotation);
+    add_rotation_track(r.rotation, r.rotation.tracks[j], clip.codec, views.rotation[j], bind[j].rotation);
   });
-  add_channel(r.translation, clip, "translation", views.translation,
-              [&](size_t j) { add_vector_track(r.translation, views.translation[j], bind[j].translation); });
+  add_channel(r.translation, clip, "translation", views.translation, [&](size_t j) {
+    add_vector_track(r.translation, r.translation.tracks[j], views.translation[j], bind[j].translation);
+  });
   add_channel(r.scale, clip, "scale", views.scale,
-              [&](size_t j) { add_vector_track(r.scale, views.scale[j], bind[j].scale); });
+              [&](size_t j) { add_vector_track(r.scale, r.scale.tracks[j], views.scale[j], bind[j].scale); });
 }
 
 SegmentTable::~SegmentTable() = default;
