@@ -8,6 +8,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -183,27 +184,24 @@ TableChannel::Track track_rows(TableChannel& channel, uint32_t first_key, const 
   return t;
 }
 
-// A segment begun after frame 0: where, whose, which.
+// A segment begun after frame 0: where, whose, which. (A track's key frames increase,
+// check_key_frames: frame and joint are unique.)
 struct SteppedKey {
   uint32_t frame = 0, joint = 0, key = 0;
-  bool operator<(const SteppedKey& o) const {
-    if (frame != o.frame) return frame < o.frame;
-    return joint != o.joint ? joint < o.joint : key < o.key;
-  }
+  bool operator<(const SteppedKey& o) const { return std::tie(frame, joint) < std::tie(o.frame, o.joint); }
 };
 
 // The order playing forward enters the rows (TableChannel), from the tracks' key
 // frames alone: key_rows, step_frames and step_rows. Track j's keys start at
 // tracks[j].first_key in key_rows. `size`: what channel_size counted.
-void lay_out_in_step_order(TableChannel& channel, const ChannelSize& size, uint32_t samples) {
+void lay_out_in_step_order(TableChannel& channel, const std::vector<codec::TrackView>& views,
+                           const ChannelSize& size, uint32_t samples) {
   std::vector<SteppedKey> stepped;
   stepped.reserve(size.step_rows);
   const uint32_t tracks = uint32_t(channel.tracks.size());
-  for (uint32_t j = 0; j < tracks; ++j) {
-    const TableChannel::Track& t = channel.tracks[j];
-    const uint32_t end = j + 1 < tracks ? channel.tracks[j + 1].first_key : uint32_t(size.rows);
-    for (uint32_t key = 1; key < end - t.first_key; ++key) stepped.push_back({t.frames[key], j, key});
-  }
+  for (uint32_t j = 0; j < tracks; ++j)
+    for (uint32_t key = 1; key < segments_of(views[j]); ++key)
+      stepped.push_back({views[j].frames[key], j, key});
   std::sort(stepped.begin(), stepped.end());
   channel.key_rows.assign(size.rows, 0);  // (exactly: bytes_for is what it holds)
   for (uint32_t j = 0; j < tracks; ++j) channel.key_rows[channel.tracks[j].first_key] = j;  // first segments
@@ -266,7 +264,7 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
     channel.tracks.push_back(track_rows(channel, first_key, view, clip.num_samples));
     first_key += segments_of(view);
   }
-  lay_out_in_step_order(channel, size, clip.num_samples);
+  lay_out_in_step_order(channel, views, size, clip.num_samples);
   channel.values.assign(size.rows * channel.width(), 0.0f);  // (then each row written in its place)
   for (size_t j = 0; j < views.size(); ++j) {
     try {
