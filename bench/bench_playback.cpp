@@ -2,7 +2,7 @@
 // alone; no_crossing_soa: writing PoseSoA streams), random access and cold, for every clip × codec × variant
 // × ISA; random and cold again with a SeekIndex (random_indexed, cold_indexed) for velocity_chained's default
 // decoder, and sequential, random and cold from a SegmentTable (sequential_table, sequential_table_soa,
-// random_table, cold_table) for each codec's default decoder and the velocity codecs' slerp180-poly7. One
+// random_table, cold_table) for each codec's default decoder and the velocity codecs' slerp180-sincos. One
 // iteration is one whole local pose (rotation, translation and scale of every joint) written.
 #include <algorithm>
 #include <cmath>
@@ -209,14 +209,14 @@ void register_playback_benchmarks() {
           }
           // SoA output (no transpose to transforms) and playing from a SegmentTable,
           // for each codec's default decoder; from a table also the velocity codecs'
-          // fastest kernel (slerp180-poly7), which the default (sincos) is not.
+          // slerp180-sincos, their earlier default (bench/README.md's older figures).
           if (variant == default_variant(codec))
             for (const char* mode : {"sequential_soa", "sequential_table", "sequential_table_soa",
                                      "random_table", "cold_table"}) {
               info.mode = mode;
               register_one(info);
             }
-          if (variant == Variant::slerp180_poly7)
+          if (variant == Variant::slerp180_sincos)
             for (const char* mode : {"sequential_table", "sequential_table_soa", "random_table"}) {
               info.mode = mode;
               register_one(info);

@@ -12,10 +12,10 @@ namespace vela {
 
 struct CompressSettings {
   Codec codec = Codec::velocity_chained;
-  // The run-time decoder the error is measured through. slerp180_sincos: the poly
-  // variants do not renormalize, and their length error (±4.8e-6 for poly7) alone
-  // costs up to ~0.004 cm on the ACL clips, which keys cannot remove.
-  Variant variant = Variant::slerp180_sincos;
+  // The run-time decoder the error is measured through, and the one a Context plays by
+  // default (default_variant(codec): slerp180_poly7 for the velocity codecs). It must
+  // play `codec` (variant_supports).
+  Variant variant = Variant::slerp180_poly7;
   double error = 0.01;  // max object-space virtual-vertex error, clip units
   double shell = 3.0;   // virtual-vertex distance; 0 uses each joint's vertex_distance
   // velocity_chained: store a full pose at least every `anchor_keys` keys and

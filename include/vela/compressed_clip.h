@@ -59,7 +59,7 @@ struct CompressedClip {
   uint32_t num_samples = 0;
 
   Codec codec = Codec::velocity;
-  Variant variant = Variant::slerp180_sincos;  // the decoder the error was measured through
+  Variant variant = Variant::slerp180_poly7;  // the decoder the error was measured through
   double error_tolerance = 0.01;               // the guarantee, clip units
   double shell_distance = 3.0;                 // 0: per-joint vertex distances
 

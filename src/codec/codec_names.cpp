@@ -95,16 +95,18 @@ bool variant_supports(Codec codec, Variant variant) {
 Variant default_variant(Codec codec) {
   switch (codec) {
     case Codec::velocity:
-    // Not the poly variants: they leave |q| off by up to 4.8e-6 (poly7), which the
-    // error metric sees as a stretch of every descendant.
+    // The degree-7 sine: as accurate as sincos for the metric (6.5e-7 rad against
+    // 3.3e-7 on random segments, the same bytes and error on the ACL clips; its length
+    // is corrected by a Newton step: simd/kernels_impl.h) and 1.4–1.6× faster from a
+    // SegmentTable (bench/README.md). Poly5 is not: 1.4e-5 rad.
     case Codec::velocity_chained:
-      return Variant::slerp180_sincos;
+      return Variant::slerp180_poly7;
     case Codec::expmap:
       return Variant::expmap_poly;
     case Codec::keyframe:
       return Variant::nlerp;
   }
-  return Variant::slerp180_sincos;
+  return Variant::slerp180_poly7;
 }
 
 uint64_t track_payload_bits(Codec codec, bool rotation, const TrackHeader& header,
