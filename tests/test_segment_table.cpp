@@ -154,6 +154,31 @@ TEST(SegmentTable, HoldsAnimatedScaleSegments) {
   EXPECT_GT(table.rows().scale.rows(), clip.num_joints());
 }
 
+// A searched track's row of every frame (every `stride`-th, and each key frame and
+// the frames either side) is that of the key codec::segment_key finds, its cells at
+// most one per segment; returns how many tracks were searched.
+size_t expect_searched_rows_of_keys(const runtime::TableChannel& channel, uint32_t samples,
+                                    uint32_t stride = 1) {
+  size_t searched = 0;
+  for (size_t j = 0; j < channel.tracks.size(); ++j) {
+    const runtime::TableChannel::Track& t = channel.tracks[j];
+    if (t.column != runtime::TableChannel::kSearch || t.cell_shift == runtime::TableChannel::kOneCell)
+      continue;
+    ++searched;
+    EXPECT_LE(((samples - 2) >> t.cell_shift) + 1, t.frames.size() - 1) << "joint " << j;
+    std::vector<uint32_t> frames;
+    for (uint32_t frame = 0; frame + 1 < samples; frame += stride) frames.push_back(frame);
+    for (const uint32_t key_frame : t.frames)
+      for (const uint32_t frame : {key_frame - 1, key_frame, key_frame + 1})
+        if (frame < samples - 1) frames.push_back(frame);  // (0 − 1 wraps: left out)
+    size_t wrong = 0;
+    for (const uint32_t frame : frames)
+      wrong += channel.row(channel.row_at(t, frame)) != channel.row(t, codec::segment_key(t.frames, frame));
+    EXPECT_EQ(wrong, 0u) << "joint " << j << " of " << frames.size() << " frames";
+  }
+  return searched;
+}
+
 // Tracks with few keys (a loose tolerance) are searched, not indexed by frame: the
 // same bits, and fewer bytes than a row for each frame.
 TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
@@ -169,16 +194,17 @@ TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
   const SegmentTable table(clip);
   size_t searched = 0;
   for (const runtime::TableChannel::Track& t : table.rows().rotation.tracks)
-    searched += t.frame_keys == runtime::TableChannel::kSearch && t.frames.size() > 2 ? 1 : 0;
+    searched += t.column == runtime::TableChannel::kSearch && t.frames.size() > 2 ? 1 : 0;
   ASSERT_GT(searched, 0u);
+  EXPECT_EQ(expect_searched_rows_of_keys(table.rows().rotation, clip.num_samples), searched);
   expect_same_bits_from_table(clip, variants_of(clip.codec), "sparse keys");
 }
 
 // The channel's step frames are every frame after 0 where some track's segment
 // begins (every key but its first and last), in order, each listing exactly the
 // joints keyed there, then the end entry at the clip's last frame; the step rows are
-// those segments' rows, in that order, with their end frames, and key_rows finds
-// each of them again.
+// those segments' rows, in that order, with their frames, and key_rows finds each of
+// them again.
 void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t samples,
                                 const std::string& what) {
   std::map<int32_t, std::vector<std::pair<uint32_t, uint32_t>>> begun;  // frame: joint, key
@@ -202,15 +228,17 @@ void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t s
       const auto [joint, key] = segments[i];
       const size_t k = at.first + i;
       const runtime::TableChannel::Track& t = channel.tracks[joint];
-      EXPECT_EQ(channel.step_rows[k].joint, joint) << what << " frame " << frame;
-      EXPECT_EQ(channel.step_rows[k].frame1, int32_t(t.frames[key + 1])) << what << " frame " << frame;
-      EXPECT_EQ(channel.row(t, key), channel.row(channel.first_step_row() + k)) << what << " frame " << frame;
+      const size_t row = channel.first_step_row() + k;
+      EXPECT_EQ(channel.step_joints[k], joint) << what << " frame " << frame;
+      EXPECT_EQ(channel.row_frames[row].frame0, frame) << what << " frame " << frame;
+      EXPECT_EQ(channel.row_frames[row].frame1, int32_t(t.frames[key + 1])) << what << " frame " << frame;
+      EXPECT_EQ(channel.row(t, key), channel.row(row)) << what << " frame " << frame;
     }
     EXPECT_EQ(channel.step_frame_index(frame), entry) << what;
     ++entry;
   }
   EXPECT_EQ(channel.step_frames.back().frame, int32_t(samples - 1)) << what;
-  EXPECT_EQ(channel.step_frames.back().first, channel.step_rows.size()) << what;
+  EXPECT_EQ(channel.step_frames.back().first, channel.step_joints.size()) << what;
   // The first segments come first, joint after joint; every row is some key's, once.
   for (uint32_t j = 0; j < channel.tracks.size(); ++j)
     EXPECT_EQ(channel.row(channel.tracks[j], 0), channel.row(j)) << what << " joint " << j;
@@ -237,14 +265,18 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
         const bool animated = view.header.kind == TrackKind::animated;
         const size_t segments = animated ? view.frames.size() - 1 : 1;
         expected += segments;
-        // The key of each frame where there are at most 4 frames a segment, else searched.
+        // The row of each frame where there are at most 4 frames a segment, else searched.
         const bool dense = segments > 1 && clip.num_samples - 1 <= 4 * segments;
-        EXPECT_EQ(channel->tracks[j].frame_keys != runtime::TableChannel::kSearch, dense)
+        const runtime::TableChannel::Track& t = channel->tracks[j];
+        EXPECT_EQ(t.column != runtime::TableChannel::kSearch, dense)
             << codec_name(codec) << " joint " << j << ": " << segments << " segments";
         for (uint32_t frame = 0; frame + 1 < clip.num_samples; ++frame) {
           const uint32_t key = animated ? codec::segment_key(view.frames, frame) : 0;
-          ASSERT_EQ(channel->key(channel->tracks[j], frame), key)
+          const uint32_t row = channel->row_at(t, frame);
+          ASSERT_EQ(channel->row(row), channel->row(t, key))
               << codec_name(codec) << " joint " << j << " frame " << frame;
+          ASSERT_EQ(channel->row_frames[row].frame0, int32_t(t.frames[key]));
+          ASSERT_EQ(channel->row_frames[row].frame1, int32_t(t.frames[key + 1]));
         }
       }
     }
@@ -274,7 +306,8 @@ TEST(SegmentTable, BytesForCountsWhatATableHolds) {
   stretched.num_samples = 47 * 100000 + 1;
   ASSERT_LE(stretched.num_samples, 1u << 24);
   const SegmentTable table(stretched);
-  EXPECT_TRUE(table.rows().rotation.key_at_frame.empty());
+  EXPECT_TRUE(table.rows().rotation.rows_by_frame.empty());
+  EXPECT_GT(expect_searched_rows_of_keys(table.rows().rotation, stretched.num_samples, 997), 0u);
   EXPECT_LT(table.bytes(), 64 * table.segments() + 4096);
   Context tabled(table, best_isa()), plain(stretched, stretched.variant, best_isa());
   std::vector<Transformf> x(stretched.num_joints()), y(stretched.num_joints());

@@ -98,11 +98,9 @@ template <size_t kWidth>
 template <size_t kWidth>
 [[gnu::always_inline]] inline void copy_row_at(const TableChannel& channel, float* const* lanes,
                                                int32_t* frame0, int32_t* frame1, size_t j, uint32_t frame) {
-  const TableChannel::Track& t = channel.tracks[j];
-  const uint32_t key = channel.key(t, frame);
-  // (Frames below 2^24, or kOneSegment's.)
-  copy_row<kWidth>(channel.row(t, key), lanes, frame0, frame1, j, int32_t(t.frames[key]),
-                   int32_t(t.frames[key + 1]));
+  const uint32_t row = channel.row_at(channel.tracks[j], frame);
+  const TableChannel::Frames frames = channel.row_frames[row];
+  copy_row<kWidth>(channel.row(row), lanes, frame0, frame1, j, frames.frame0, frames.frame1);
 }
 
 // Calls copy(width) with `width`, the rows' width, as a constant, so that the copies are
@@ -146,16 +144,13 @@ bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, 
                       // guard stops it)
   while (size_t(end) + 1 < steps.size() && steps[end].frame <= int32_t(frame)) ++end;
   with_row_width(lanes.size(), [&](auto width) {
-    const float* row = channel.row(channel.first_step_row() + steps[at].first);
-    const TableChannel::StepRow* step_rows = channel.step_rows.data();
-    for (uint32_t entry = at; entry < end; ++entry) {
-      // (Locals: the frames' int stores could alias the entries, which would then be
-      // reloaded after every row.)
-      const int32_t from = steps[entry].frame;
-      const uint32_t stop = steps[entry + 1].first;
-      for (uint32_t k = steps[entry].first; k < stop; ++k, row += width)
-        copy_row<width>(row, lanes.data(), frame0, frame1, step_rows[k].joint, from, step_rows[k].frame1);
-    }
+    // The step rows of entries [at, end) follow each other, each with its frames.
+    const uint32_t first = steps[at].first, stop = steps[end].first;
+    const float* row = channel.row(channel.first_step_row() + first);
+    const TableChannel::Frames* frames = channel.row_frames.data() + channel.first_step_row() + first;
+    const uint32_t* joints = channel.step_joints.data();
+    for (uint32_t k = first; k < stop; ++k, row += width, ++frames)
+      copy_row<width>(row, lanes.data(), frame0, frame1, joints[k], frames->frame0, frames->frame1);
   });
   fresh = FreshFrames{steps[end - 1].frame, steps[end].frame, end};
   return true;

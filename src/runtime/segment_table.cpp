@@ -79,9 +79,9 @@ std::span<const uint32_t> key_frames(const codec::TrackView& view) {
                                                  : std::span<const uint32_t>(TableChannel::kOneSegment);
 }
 
-// Writes the row `store` (one lane, written for segment `key` of track t) holds into
-// its place (key_rows). Throws if the lane's frames are not the track's: what the
-// table does not store.
+// Writes the row `store` (one lane, written for segment `key` of track t) holds, and
+// its frames, into its place (key_rows). Throws if the lane's frames are not the
+// track's key frames: the table holds those.
 template <class Store>
 void write_row(TableChannel& channel, const Store& store, const codec::TrackView& view,
                const TableChannel::Track& t, uint32_t key) {
@@ -92,8 +92,10 @@ void write_row(TableChannel& channel, const Store& store, const codec::TrackView
                 std::to_string(*store.frame1) + ", not its keys' " + std::to_string(frame0) + "–" +
                 std::to_string(frame1));
   const auto streams = runtime::lane_streams(store);
-  float* row = channel.values.data() + size_t(channel.key_rows[size_t(t.first_key) + key]) * channel.width();
+  const uint32_t index = channel.key_rows[size_t(t.first_key) + key];
+  float* row = channel.values.data() + size_t(index) * channel.width();
   for (uint8_t s : channel.slots) *row++ = streams[s][0];
+  channel.row_frames[index] = {frame0, frame1};
 }
 
 // Segments of a track: one per key but the last; a constant or bind track has one
@@ -138,17 +140,32 @@ void add_vector_track(TableChannel& channel, const TableChannel::Track& t, const
   }
 }
 
-// Whether a track gets the key of each frame (its keys are dense), else is searched.
+// Whether a track gets the row of each frame (its keys are dense), else is searched.
 // (A clip of one sample is sampled at frame 0 only: searched.)
-bool keys_by_frame(const codec::TrackView& view, uint32_t samples) {
+bool dense_keys(const codec::TrackView& view, uint32_t samples) {
   const uint64_t segments = segments_of(view);
   return segments > 1 && samples >= 2 && uint64_t(samples - 1) <= TableChannel::kMaxFramesPerRow * segments;
+}
+
+// A searched track's cells: the fewest of 2^shift frames, at most one per segment (so
+// that the track's memory stays that of its keys). Tracks of one segment have none.
+struct Cells {
+  uint32_t shift = TableChannel::kOneCell;
+  uint32_t count = 0;                                           // cells covering frames 0 … samples − 2
+  uint32_t keys() const { return count == 0 ? 0 : count + 1; }  // (and an end)
+};
+Cells cells_of(const codec::TrackView& view, uint32_t samples) {
+  const uint32_t segments = segments_of(view);
+  if (segments < 2 || dense_keys(view, samples)) return {};
+  Cells c{0, samples - 1};  // (samples ≥ 3: the key frames increase from 0 to samples − 1)
+  while (c.count > segments) c.count = ((samples - 2) >> ++c.shift) + 1;
+  return c;
 }
 
 // What a channel of the table holds, counted before it is built (to reserve it, and
 // for SegmentTable::bytes_for).
 struct ChannelSize {
-  uint64_t rows = 0, keys_by_frame = 0, step_rows = 0, step_frames = 0;
+  uint64_t rows = 0, rows_by_frame = 0, cell_keys = 0, step_rows = 0, step_frames = 0;
 };
 
 ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t samples) {
@@ -156,7 +173,8 @@ ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t sa
   std::vector<uint32_t> frames;  // where segments begin after 0: at every key but a track's first and last
   for (const codec::TrackView& view : views) {
     size.rows += segments_of(view);
-    if (keys_by_frame(view, samples)) size.keys_by_frame += samples - 1;
+    if (dense_keys(view, samples)) size.rows_by_frame += samples - 1;
+    size.cell_keys += cells_of(view, samples).keys();
     for (uint32_t key = 1; key < segments_of(view); ++key) frames.push_back(view.frames[key]);
   }
   std::sort(frames.begin(), frames.end());
@@ -167,21 +185,42 @@ ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t sa
 }
 
 // A track whose keys' rows are listed from `first_key` on in key_rows: its key frames
-// and, if its keys are dense, where its keys by frame start: each frame's the key of
-// the segment holding it, as codec::segment_key finds it (one pass: the frames
-// increase).
+// and, if its keys are dense, its column in rows_by_frame, else its cells' keys: the
+// key holding each cell's first frame (and the last frame's, the end), in one pass.
 TableChannel::Track track_rows(TableChannel& channel, uint32_t first_key, const codec::TrackView& view,
                                uint32_t samples) {
-  TableChannel::Track t{first_key, TableChannel::kSearch, key_frames(view)};
-  if (!keys_by_frame(view, samples)) return t;
-  t.frame_keys = uint32_t(channel.key_at_frame.size());
-  const std::span<const uint32_t> frames = view.frames;
+  TableChannel::Track t;
+  t.first_key = first_key;
+  t.frames = key_frames(view);
+  if (dense_keys(view, samples)) {
+    t.column = channel.columns++;
+    return t;
+  }
+  const Cells cells = cells_of(view, samples);
+  t.cell_shift = cells.shift;
+  t.first_cell = uint32_t(channel.cell_keys.size());
   uint32_t key = 0;
-  for (uint32_t frame = 0; frame + 1 < samples; ++frame) {
-    while (size_t(key) + 2 < frames.size() && frames[key + 1] <= frame) ++key;
-    channel.key_at_frame.push_back(key);
+  for (uint32_t c = 0; c < cells.keys(); ++c) {
+    const uint32_t frame = std::min<uint64_t>(uint64_t(c) << cells.shift, samples - 2);
+    while (size_t(key) + 2 < t.frames.size() && t.frames[key + 1] <= frame) ++key;
+    channel.cell_keys.push_back(key);
   }
   return t;
+}
+
+// Each dense track's row of each frame: that of the segment holding it, as
+// codec::segment_key finds it (one pass: the frames increase). key_rows: laid out.
+void fill_rows_by_frame(TableChannel& channel, uint32_t samples) {
+  channel.rows_by_frame.assign(size_t(channel.columns) * (samples - 1), 0);  // (exactly: bytes_for)
+  for (const TableChannel::Track& t : channel.tracks) {
+    if (t.column == TableChannel::kSearch) continue;
+    uint32_t key = 0;
+    for (uint32_t frame = 0; frame + 1 < samples; ++frame) {
+      while (size_t(key) + 2 < t.frames.size() && t.frames[key + 1] <= frame) ++key;
+      channel.rows_by_frame[size_t(frame) * channel.columns + t.column] =
+          channel.key_rows[size_t(t.first_key) + key];
+    }
+  }
 }
 
 // A segment begun after frame 0: where, whose, which. (A track's key frames increase,
@@ -192,7 +231,7 @@ struct SteppedKey {
 };
 
 // The order playing forward enters the rows (TableChannel), from the tracks' key
-// frames alone: key_rows, step_frames and step_rows. Track j's keys start at
+// frames alone: key_rows, step_frames and step_joints. Track j's keys start at
 // tracks[j].first_key in key_rows. `size`: what channel_size counted.
 void lay_out_in_step_order(TableChannel& channel, const std::vector<codec::TrackView>& views,
                            const ChannelSize& size, uint32_t samples) {
@@ -207,12 +246,12 @@ void lay_out_in_step_order(TableChannel& channel, const std::vector<codec::Track
   for (uint32_t j = 0; j < tracks; ++j) channel.key_rows[channel.tracks[j].first_key] = j;  // first segments
   if (stepped.empty()) return;
   channel.step_frames.reserve(size.step_frames);
-  channel.step_rows.reserve(size.step_rows);
+  channel.step_joints.reserve(size.step_rows);
   for (size_t k = 0; k < stepped.size(); ++k) {
     const SteppedKey& s = stepped[k];
     if (k == 0 || s.frame != stepped[k - 1].frame)
       channel.step_frames.push_back({int32_t(s.frame), uint32_t(k)});
-    channel.step_rows.push_back({s.joint, int32_t(channel.tracks[s.joint].frames[s.key + 1])});
+    channel.step_joints.push_back(s.joint);
     channel.key_rows[size_t(channel.tracks[s.joint].first_key) + s.key] =
         uint32_t(channel.first_step_row() + k);
   }
@@ -254,18 +293,20 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
                  const std::vector<codec::TrackView>& views, AddTrack add_track) {
   check_channel(clip, kind, views);
   const ChannelSize size = channel_size(views, clip.num_samples);
-  if (size.rows >= TableChannel::kSearch || size.keys_by_frame >= TableChannel::kSearch)
+  if (size.rows >= TableChannel::kSearch || size.rows_by_frame >= TableChannel::kSearch)
     throw Error("segment table of clip '" + clip.name + "': more " + kind + " segments or frames than it " +
                 "can index (2^32)");
-  channel.key_at_frame.reserve(size.keys_by_frame);  // (exactly: bytes_for is what it holds)
   channel.tracks.reserve(views.size());
+  channel.cell_keys.reserve(size.cell_keys);  // (exactly: bytes_for)
   uint32_t first_key = 0;
   for (const codec::TrackView& view : views) {
     channel.tracks.push_back(track_rows(channel, first_key, view, clip.num_samples));
     first_key += segments_of(view);
   }
   lay_out_in_step_order(channel, views, size, clip.num_samples);
+  fill_rows_by_frame(channel, clip.num_samples);
   channel.values.assign(size.rows * channel.width(), 0.0f);  // (then each row written in its place)
+  channel.row_frames.assign(size.rows, {});
   for (size_t j = 0; j < views.size(); ++j) {
     try {
       add_track(j);
@@ -280,10 +321,10 @@ size_t table_bytes(const std::array<ChannelSize, 3>& sizes, const std::array<siz
                    size_t joints) {
   size_t bytes = sizeof(SegmentTable::Rows);
   for (size_t c = 0; c < 3; ++c)
-    bytes += sizes[c].rows * widths[c] * sizeof(float) + sizes[c].keys_by_frame * sizeof(uint32_t) +
-             sizes[c].rows * sizeof(uint32_t) + joints * sizeof(TableChannel::Track) + widths[c] +
-             sizes[c].step_frames * sizeof(TableChannel::StepFrame) +
-             sizes[c].step_rows * sizeof(TableChannel::StepRow);
+    bytes += sizes[c].rows * (widths[c] * sizeof(float) + sizeof(TableChannel::Frames) + sizeof(uint32_t)) +
+             (sizes[c].rows_by_frame + sizes[c].cell_keys) * sizeof(uint32_t) +
+             joints * sizeof(TableChannel::Track) + widths[c] +
+             sizes[c].step_frames * sizeof(TableChannel::StepFrame) + sizes[c].step_rows * sizeof(uint32_t);
   return bytes;
 }
 
@@ -346,11 +387,13 @@ size_t SegmentTable::bytes() const {
   const Rows& r = rows();
   size_t bytes = sizeof(Rows);
   for (const runtime::TableChannel* c : {&r.rotation, &r.translation, &r.scale})
-    bytes += c->values.capacity() * sizeof(float) + c->key_at_frame.capacity() * sizeof(uint32_t) +
+    bytes += c->values.capacity() * sizeof(float) +
+             c->row_frames.capacity() * sizeof(runtime::TableChannel::Frames) +
+             c->rows_by_frame.capacity() * sizeof(uint32_t) + c->cell_keys.capacity() * sizeof(uint32_t) +
              c->key_rows.capacity() * sizeof(uint32_t) +
              c->tracks.capacity() * sizeof(runtime::TableChannel::Track) + c->slots.capacity() +
              c->step_frames.capacity() * sizeof(runtime::TableChannel::StepFrame) +
-             c->step_rows.capacity() * sizeof(runtime::TableChannel::StepRow);
+             c->step_joints.capacity() * sizeof(uint32_t);
   return bytes;
 }
 

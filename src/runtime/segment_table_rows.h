@@ -32,64 +32,81 @@ inline std::array<float*, kVectorLaneStreams> lane_streams(const VectorStore& v)
 
 // One channel (rotations, translations or scales) of a clip: each track's segments,
 // one row each. A row is `slots.size()` floats, the lane values of the streams
-// `slots` names: those the table's decoder variant reads. A segment's frames are its
-// track's key frames (key, key + 1), or 0 and never for a constant or bind track.
+// `slots` names: those the table's decoder variant reads; row_frames holds its
+// segment's frames: its track's key frames (key, key + 1), or 0 and never for a
+// constant or bind track.
 //
 // The rows are laid out in the order forward playback enters them: first every
 // track's first segment (row j: joint j's), then the segments entered at each key
 // frame after 0, frame after frame, joint after joint (step_frames), so that stepping
-// from one key frame to the next reads the rows, the joints and the frames it copies
-// one after the other, as a stream, with no key looked up. key_rows gives the row of
-// any (track, key) for the other accesses.
+// from one key frame to the next reads the rows, their frames and joints as streams,
+// with no key looked up, and the rows a frame needs lie near each other. key_rows
+// gives the row of any (track, key).
 //
-// An animated track with a key every few frames also has the key of each frame it
-// can be sampled at (0 … the clip's samples − 2: runtime/frame_position.h), so that
-// finding a segment is one load, not a search; one with sparser keys (whose frames
-// would outnumber its segments kMaxFramesPerRow times) is searched, so that the
-// table's memory stays proportional to the clip's keys.
+// An animated track with a key every few frames also has the row of each frame it can
+// be sampled at (0 … the clip's samples − 2: runtime/frame_position.h), frame after
+// frame (all such tracks' rows of a frame side by side, so that a jump to a frame reads
+// a few cache lines, not one per track), so that finding a segment is one load, not a
+// search. One with sparser keys (whose frames would outnumber its segments
+// kMaxFramesPerRow times) has, instead, the key at every 2^cell_shift-th frame, at most
+// one per segment, so that the table's memory stays proportional to the clip's keys: a
+// frame's key is searched between those of its cell's ends, among the few keys there.
 struct TableChannel {
   static constexpr uint32_t kSearch = UINT32_MAX;  // search the track's frames
   static constexpr uint32_t kMaxFramesPerRow = 4;
+  static constexpr uint32_t kOneCell = 31;  // cell_shift of a track of one segment: key 0
   struct Track {
     uint32_t first_key = 0;            // its rows by key start here in key_rows
-    uint32_t frame_keys = kSearch;     // its keys by frame start here in key_at_frame
+    uint32_t column = kSearch;         // its column in rows_by_frame (or searched)
+    uint32_t first_cell = 0;           // searched: its keys by cell start here in cell_keys
+    uint32_t cell_shift = kOneCell;    // searched: cell c holds frames [c, c + 1) · 2^cell_shift
     std::span<const uint32_t> frames;  // its key frames (constant and bind tracks: kOneSegment)
   };
   // The frames of a constant or bind track's one segment, as its lane holds them: 0 and
   // never (kNeverFrame). (An animated track's frames are below 2^24: a lane holds
   // them as they are.)
   static constexpr uint32_t kOneSegment[2] = {0, uint32_t(kNeverFrame)};
+  struct Frames {
+    int32_t frame0 = 0, frame1 = 0;  // where a row's segment begins and ends
+  };
   // Playing forward onto or a few frames past the frame where a Context's window of
   // fresh frames ends (the next frame where some segment begins), the stale lanes are
   // exactly the tracks with a segment begun from that frame to the one played. step_frames lists
   // the frames after 0 where some segment begins (a track's last key begins none), in
-  // increasing order, each with the segments begun there in step_rows[first, the next
+  // increasing order, each with the segments begun there: step rows [first, the next
   // entry's first); an end entry at the clip's last frame (where every animated
   // track's last segment ends: SegmentTable checks the key frames) follows. Step row k is row
-  // first_step_row() + k.
+  // first_step_row() + k, of joint step_joints[k].
   struct StepFrame {
     int32_t frame = 0;
-    uint32_t first = 0;  // in step_rows
+    uint32_t first = 0;  // the first step row begun there
   };
-  struct StepRow {
-    uint32_t joint = 0;
-    int32_t frame1 = 0;  // where the segment ends (it begins at its StepFrame's frame)
-  };
-  std::vector<uint8_t> slots;          // the stream of each value of a row
-  std::vector<float> values;           // the rows, slots.size() values each
-  std::vector<uint32_t> key_rows;      // each track's rows, key after key (Track::first_key)
-  std::vector<uint32_t> key_at_frame;  // dense animated tracks': the key of each frame
-  std::vector<Track> tracks;           // one per joint
+  std::vector<uint8_t> slots;           // the stream of each value of a row
+  std::vector<float> values;            // the rows, slots.size() values each
+  std::vector<Frames> row_frames;       // each row's
+  std::vector<uint32_t> key_rows;       // each track's rows, key after key (Track::first_key)
+  std::vector<uint32_t> rows_by_frame;  // dense tracks': [frame · columns + column], the row holding frame
+  uint32_t columns = 0;                 // tracks with rows by frame
+  std::vector<uint32_t> cell_keys;  // searched tracks': the key holding each cell's first frame, and an end
+  std::vector<Track> tracks;        // one per joint
   std::vector<StepFrame> step_frames;  // (empty if no segment begins after frame 0)
-  std::vector<StepRow> step_rows;
+  std::vector<uint32_t> step_joints;
   size_t width() const { return slots.size(); }
   size_t rows() const { return values.size() / slots.size(); }
   // Rows before the step rows: one per track, its first segment.
   size_t first_step_row() const { return tracks.size(); }
-  // The key of track t's segment holding `frame` (at most the clip's samples − 2).
-  uint32_t key(const Track& t, uint32_t frame) const {
-    if (t.frame_keys != kSearch) return key_at_frame[size_t(t.frame_keys) + frame];
-    return t.frames.size() == 2 ? 0 : codec::segment_key(t.frames, frame);
+  // The row of track t's segment holding `frame` (at most the clip's samples − 2).
+  uint32_t row_at(const Track& t, uint32_t frame) const {
+    if (t.column != kSearch) return rows_by_frame[size_t(frame) * columns + t.column];
+    return key_rows[size_t(t.first_key) + (t.cell_shift == kOneCell ? 0 : searched_key(t, frame))];
+  }
+  // The last key at or before `frame` from its cell's first key to the next cell's.
+  uint32_t searched_key(const Track& t, uint32_t frame) const {
+    const uint32_t* cell = cell_keys.data() + t.first_cell + (frame >> t.cell_shift);
+    const uint32_t* key_frames = t.frames.data();
+    return uint32_t(std::upper_bound(key_frames + cell[0] + 1, key_frames + cell[1] + 1, frame) -
+                    key_frames) -
+           1;
   }
   // The entry of step_frames at `frame` (or the first after it; the end entry if none).
   uint32_t step_frame_index(int32_t frame) const {
