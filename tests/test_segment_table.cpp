@@ -230,8 +230,8 @@ void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t s
       const runtime::TableChannel::Track& t = channel.tracks[joint];
       const size_t row = channel.first_step_row() + k;
       EXPECT_EQ(channel.step_joints[k], joint) << what << " frame " << frame;
-      EXPECT_EQ(channel.row_frames[row].frame0, frame) << what << " frame " << frame;
-      EXPECT_EQ(channel.row_frames[row].frame1, int32_t(t.frames[key + 1])) << what << " frame " << frame;
+      EXPECT_EQ(channel.frames(row).frame0, frame) << what << " frame " << frame;
+      EXPECT_EQ(channel.frames(row).frame1, int32_t(t.frames[key + 1])) << what << " frame " << frame;
       EXPECT_EQ(channel.row(t, key), channel.row(row)) << what << " frame " << frame;
     }
     EXPECT_EQ(channel.step_frame_index(frame), entry) << what;
@@ -275,8 +275,8 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
           const uint32_t row = channel->row_at(t, frame);
           ASSERT_EQ(channel->row(row), channel->row(t, key))
               << codec_name(codec) << " joint " << j << " frame " << frame;
-          ASSERT_EQ(channel->row_frames[row].frame0, int32_t(t.frames[key]));
-          ASSERT_EQ(channel->row_frames[row].frame1, int32_t(t.frames[key + 1]));
+          ASSERT_EQ(channel->frames(row).frame0, int32_t(t.frames[key]));
+          ASSERT_EQ(channel->frames(row).frame1, int32_t(t.frames[key + 1]));
         }
       }
     }

@@ -98,9 +98,9 @@ template <size_t kWidth>
 template <size_t kWidth>
 [[gnu::always_inline]] inline void copy_row_at(const TableChannel& channel, float* const* lanes,
                                                int32_t* frame0, int32_t* frame1, size_t j, uint32_t frame) {
-  const uint32_t row = channel.row_at(channel.tracks[j], frame);
-  const TableChannel::Frames frames = channel.row_frames[row];
-  copy_row<kWidth>(channel.row(row), lanes, frame0, frame1, j, frames.frame0, frames.frame1);
+  const float* row = channel.row(channel.row_at(channel.tracks[j], frame));
+  const TableChannel::Frames frames = TableChannel::frames_after(row, kWidth);
+  copy_row<kWidth>(row, lanes, frame0, frame1, j, frames.frame0, frames.frame1);
 }
 
 // Calls copy(width) with `width`, the rows' width, as a constant, so that the copies are
@@ -147,10 +147,11 @@ bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, 
     // The step rows of entries [at, end) follow each other, each with its frames.
     const uint32_t first = steps[at].first, stop = steps[end].first;
     const float* row = channel.row(channel.first_step_row() + first);
-    const TableChannel::Frames* frames = channel.row_frames.data() + channel.first_step_row() + first;
     const uint32_t* joints = channel.step_joints.data();
-    for (uint32_t k = first; k < stop; ++k, row += width, ++frames)
-      copy_row<width>(row, lanes.data(), frame0, frame1, joints[k], frames->frame0, frames->frame1);
+    for (uint32_t k = first; k < stop; ++k, row += width + TableChannel::kFrameFloats) {
+      const TableChannel::Frames frames = TableChannel::frames_after(row, width);
+      copy_row<width>(row, lanes.data(), frame0, frame1, joints[k], frames.frame0, frames.frame1);
+    }
   });
   fresh = FreshFrames{steps[end - 1].frame, steps[end].frame, end};
   return true;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstring>
 #include <optional>
 #include <span>
@@ -93,9 +94,10 @@ void write_row(TableChannel& channel, const Store& store, const codec::TrackView
                 std::to_string(frame1));
   const auto streams = runtime::lane_streams(store);
   const uint32_t index = channel.key_rows[size_t(t.first_key) + key];
-  float* row = channel.values.data() + size_t(index) * channel.width();
+  float* row = channel.values.data() + size_t(index) * channel.stride();
   for (uint8_t s : channel.slots) *row++ = streams[s][0];
-  channel.row_frames[index] = {frame0, frame1};
+  row[0] = std::bit_cast<float>(frame0);
+  row[1] = std::bit_cast<float>(frame1);
 }
 
 // Segments of a track: one per key but the last; a constant or bind track has one
@@ -305,8 +307,7 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
   }
   lay_out_in_step_order(channel, views, size, clip.num_samples);
   fill_rows_by_frame(channel, clip.num_samples);
-  channel.values.assign(size.rows * channel.width(), 0.0f);  // (then each row written in its place)
-  channel.row_frames.assign(size.rows, {});
+  channel.values.assign(size.rows * channel.stride(), 0.0f);  // (then each row written in its place)
   for (size_t j = 0; j < views.size(); ++j) {
     try {
       add_track(j);
@@ -321,7 +322,7 @@ size_t table_bytes(const std::array<ChannelSize, 3>& sizes, const std::array<siz
                    size_t joints) {
   size_t bytes = sizeof(SegmentTable::Rows);
   for (size_t c = 0; c < 3; ++c)
-    bytes += sizes[c].rows * (widths[c] * sizeof(float) + sizeof(TableChannel::Frames) + sizeof(uint32_t)) +
+    bytes += sizes[c].rows * ((widths[c] + TableChannel::kFrameFloats) * sizeof(float) + sizeof(uint32_t)) +
              (sizes[c].rows_by_frame + sizes[c].cell_keys) * sizeof(uint32_t) +
              joints * sizeof(TableChannel::Track) + widths[c] +
              sizes[c].step_frames * sizeof(TableChannel::StepFrame) + sizes[c].step_rows * sizeof(uint32_t);
@@ -387,10 +388,8 @@ size_t SegmentTable::bytes() const {
   const Rows& r = rows();
   size_t bytes = sizeof(Rows);
   for (const runtime::TableChannel* c : {&r.rotation, &r.translation, &r.scale})
-    bytes += c->values.capacity() * sizeof(float) +
-             c->row_frames.capacity() * sizeof(runtime::TableChannel::Frames) +
-             c->rows_by_frame.capacity() * sizeof(uint32_t) + c->cell_keys.capacity() * sizeof(uint32_t) +
-             c->key_rows.capacity() * sizeof(uint32_t) +
+    bytes += c->values.capacity() * sizeof(float) + c->rows_by_frame.capacity() * sizeof(uint32_t) +
+             c->cell_keys.capacity() * sizeof(uint32_t) + c->key_rows.capacity() * sizeof(uint32_t) +
              c->tracks.capacity() * sizeof(runtime::TableChannel::Track) + c->slots.capacity() +
              c->step_frames.capacity() * sizeof(runtime::TableChannel::StepFrame) +
              c->step_joints.capacity() * sizeof(uint32_t);

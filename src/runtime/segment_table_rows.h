@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -32,14 +33,14 @@ inline std::array<float*, kVectorLaneStreams> lane_streams(const VectorStore& v)
 
 // One channel (rotations, translations or scales) of a clip: each track's segments,
 // one row each. A row is `slots.size()` floats, the lane values of the streams
-// `slots` names: those the table's decoder variant reads; row_frames holds its
-// segment's frames: its track's key frames (key, key + 1), or 0 and never for a
-// constant or bind track.
+// `slots` names (those the table's decoder variant reads), then its segment's frames
+// (frames(): its track's key frames key and key + 1, or 0 and never for a constant or
+// bind track), as the bits of two more floats: one read brings a row and its frames.
 //
 // The rows are laid out in the order forward playback enters them: first every
 // track's first segment (row j: joint j's), then the segments entered at each key
 // frame after 0, frame after frame, joint after joint (step_frames), so that stepping
-// from one key frame to the next reads the rows, their frames and joints as streams,
+// from one key frame to the next reads the rows and their joints as streams,
 // with no key looked up, and the rows a frame needs lie near each other. key_rows
 // gives the row of any (track, key).
 //
@@ -82,8 +83,7 @@ struct TableChannel {
     uint32_t first = 0;  // the first step row begun there
   };
   std::vector<uint8_t> slots;           // the stream of each value of a row
-  std::vector<float> values;            // the rows, slots.size() values each
-  std::vector<Frames> row_frames;       // each row's
+  std::vector<float> values;            // the rows, stride() floats each
   std::vector<uint32_t> key_rows;       // each track's rows, key after key (Track::first_key)
   std::vector<uint32_t> rows_by_frame;  // dense tracks': [frame · columns + column], the row holding frame
   uint32_t columns = 0;                 // tracks with rows by frame
@@ -91,8 +91,10 @@ struct TableChannel {
   std::vector<Track> tracks;        // one per joint
   std::vector<StepFrame> step_frames;  // (empty if no segment begins after frame 0)
   std::vector<uint32_t> step_joints;
-  size_t width() const { return slots.size(); }
-  size_t rows() const { return values.size() / slots.size(); }
+  static constexpr size_t kFrameFloats = 2;
+  size_t width() const { return slots.size(); }                  // values a row holds
+  size_t stride() const { return slots.size() + kFrameFloats; }  // floats a row takes
+  size_t rows() const { return values.size() / stride(); }
   // Rows before the step rows: one per track, its first segment.
   size_t first_step_row() const { return tracks.size(); }
   // The row of track t's segment holding `frame` (at most the clip's samples − 2).
@@ -114,7 +116,12 @@ struct TableChannel {
                                      [](const StepFrame& k, int32_t f) { return k.frame < f; });
     return uint32_t(it - step_frames.begin());
   }
-  const float* row(size_t index) const { return values.data() + index * slots.size(); }
+  const float* row(size_t index) const { return values.data() + index * stride(); }
+  // The frames after the `width` values of a row.
+  static Frames frames_after(const float* row, size_t width) {
+    return {std::bit_cast<int32_t>(row[width]), std::bit_cast<int32_t>(row[width + 1])};
+  }
+  Frames frames(size_t index) const { return frames_after(row(index), width()); }
   const float* row(const Track& t, uint32_t key) const { return row(key_rows[size_t(t.first_key) + key]); }
 };
 
