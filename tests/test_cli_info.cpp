@@ -125,6 +125,47 @@ TEST(CliInfo, BadInputFailsWithAMessageOnStderr) {
   EXPECT_NE(extra.status, 0);
 }
 
+// A compressed clip: what the compressor stored, its size against the raw clip's (as
+// `vela compress` reports them), and the tracks it kept.
+TEST(CliInfo, JsonForACompressedClip) {
+  VELA_REQUIRE_DATA();
+  const std::string out = temp_file("81_18.vela", "");
+  const ToolRun compressed = run_vela("compress --json '" + vela::testing::data_dir() +
+                                      "/acl/81_18.acl.sjson' -o '" + out + "' --codec expmap");
+  ASSERT_EQ(compressed.status, 0) << compressed.output;
+  const ToolRun r = run_vela("info --json '" + out + "'");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string& j = r.output;
+  EXPECT_NE(j.find("\"codec\": \"expmap\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"variant\": \"expmap-poly\""), std::string::npos) << j;
+  EXPECT_EQ(json_number(j, "joints"), 44);
+  EXPECT_EQ(json_number(j, "raw_bytes"), 44 * 40 * json_number(j, "samples"));  // (ACL's raw size)
+  EXPECT_EQ(json_number(j, "compressed_bytes"), json_number(compressed.output, "compressed_bytes"));
+  EXPECT_EQ(json_number(j, "raw_bytes"), json_number(compressed.output, "raw_bytes"));
+  EXPECT_NEAR(json_number(j, "ratio"), json_number(j, "raw_bytes") / json_number(j, "compressed_bytes"),
+              1e-9);
+  EXPECT_EQ(json_number(j, "error_tolerance"), 0.01);
+  EXPECT_GT(json_number(j, "keys"), 44);
+  for (const char* kind : {"rotations", "translations", "scales"})
+    EXPECT_EQ(json_number(j, std::string("animated_") + kind) +
+                  json_number(j, std::string("constant_") + kind) +
+                  json_number(j, std::string("bind_") + kind),
+              44)
+        << kind;
+  EXPECT_GT(json_number(j, "animated_rotations"), 0);
+  const ToolRun text = run_vela("info '" + out + "'");
+  ASSERT_EQ(text.status, 0);
+  EXPECT_NE(text.output.find("codec        expmap, decoder expmap-poly"), std::string::npos) << text.output;
+  std::filesystem::remove(out);
+
+  // A file that is not a .vela clip: refused, naming it.
+  const std::string bad = temp_file("bad.vela", "not a clip");
+  const ToolRun refused = run_vela("info '" + bad + "'", true);
+  EXPECT_EQ(refused.status, 1);
+  EXPECT_NE(refused.output.find("vela info: error: " + bad), std::string::npos) << refused.output;
+  std::filesystem::remove(bad);
+}
+
 TEST(CliInfo, TrackListIsRejected) {
   VELA_REQUIRE_DATA();
   const ToolRun r =
