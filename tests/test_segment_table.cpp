@@ -173,7 +173,8 @@ size_t expect_searched_rows_of_keys(const runtime::TableChannel& channel, uint32
         if (frame < samples - 1) frames.push_back(frame);  // (0 − 1 wraps: left out)
     size_t wrong = 0;
     for (const uint32_t frame : frames)
-      wrong += channel.row(channel.row_at(t, frame)) != channel.row(t, codec::segment_key(t.frames, frame));
+      wrong += channel.row(channel.row_at(t, frame)) !=
+               channel.row(channel.row_of_key(t, codec::segment_key(t.frames, frame)));
     EXPECT_EQ(wrong, 0u) << "joint " << j << " of " << frames.size() << " frames";
   }
   return searched;
@@ -203,8 +204,8 @@ TEST(SegmentTable, SearchesTheFramesOfTracksWithSparseKeys) {
 // The channel's step frames are every frame after 0 where some track's segment
 // begins (every key but its first and last), in order, each listing exactly the
 // joints keyed there, then the end entry at the clip's last frame; the step rows are
-// those segments' rows, in that order, with their frames, and key_rows finds each of
-// them again.
+// those segments' rows, in that order, with their frames, and row_of_key finds each
+// of them again.
 void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t samples,
                                 const std::string& what) {
   std::map<int32_t, std::vector<std::pair<uint32_t, uint32_t>>> begun;  // frame: joint, key
@@ -232,7 +233,7 @@ void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t s
       EXPECT_EQ(channel.step_joints[k], joint) << what << " frame " << frame;
       EXPECT_EQ(channel.frames(row).frame0, frame) << what << " frame " << frame;
       EXPECT_EQ(channel.frames(row).frame1, int32_t(t.frames[key + 1])) << what << " frame " << frame;
-      EXPECT_EQ(channel.row(t, key), channel.row(row)) << what << " frame " << frame;
+      EXPECT_EQ(channel.row(channel.row_of_key(t, key)), channel.row(row)) << what << " frame " << frame;
     }
     EXPECT_EQ(channel.step_frame_index(frame), entry) << what;
     ++entry;
@@ -241,8 +242,11 @@ void expect_step_frames_of_keys(const runtime::TableChannel& channel, uint32_t s
   EXPECT_EQ(channel.step_frames.back().first, channel.step_joints.size()) << what;
   // The first segments come first, joint after joint; every row is some key's, once.
   for (uint32_t j = 0; j < channel.tracks.size(); ++j)
-    EXPECT_EQ(channel.row(channel.tracks[j], 0), channel.row(j)) << what << " joint " << j;
-  std::vector<uint32_t> rows = channel.key_rows;
+    EXPECT_EQ(channel.row(channel.row_of_key(channel.tracks[j], 0)), channel.row(j))
+        << what << " joint " << j;
+  std::vector<uint32_t> rows;
+  for (const runtime::TableChannel::Track& t : channel.tracks)
+    for (uint32_t key = 0; key + 1 < t.frames.size(); ++key) rows.push_back(channel.row_of_key(t, key));
   std::sort(rows.begin(), rows.end());
   for (size_t r = 0; r < rows.size(); ++r) ASSERT_EQ(rows[r], r) << what;
   EXPECT_EQ(rows.size(), channel.rows()) << what;
@@ -273,7 +277,7 @@ TEST(SegmentTable, HoldsOneRowPerSegmentAndFindsEachFramesRow) {
         for (uint32_t frame = 0; frame + 1 < clip.num_samples; ++frame) {
           const uint32_t key = animated ? codec::segment_key(view.frames, frame) : 0;
           const uint32_t row = channel->row_at(t, frame);
-          ASSERT_EQ(channel->row(row), channel->row(t, key))
+          ASSERT_EQ(channel->row(row), channel->row(channel->row_of_key(t, key)))
               << codec_name(codec) << " joint " << j << " frame " << frame;
           ASSERT_EQ(channel->frames(row).frame0, int32_t(t.frames[key]));
           ASSERT_EQ(channel->frames(row).frame1, int32_t(t.frames[key + 1]));

@@ -167,7 +167,7 @@ Cells cells_of(const codec::TrackView& view, uint32_t samples) {
 // What a channel of the table holds, counted before it is built (to reserve it, and
 // for SegmentTable::bytes_for).
 struct ChannelSize {
-  uint64_t rows = 0, rows_by_frame = 0, cell_keys = 0, step_rows = 0, step_frames = 0;
+  uint64_t rows = 0, rows_by_frame = 0, cell_keys = 0, key_rows = 0, step_rows = 0, step_frames = 0;
 };
 
 ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t samples) {
@@ -175,7 +175,10 @@ ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t sa
   std::vector<uint32_t> frames;  // where segments begin after 0: at every key but a track's first and last
   for (const codec::TrackView& view : views) {
     size.rows += segments_of(view);
-    if (dense_keys(view, samples)) size.rows_by_frame += samples - 1;
+    if (dense_keys(view, samples))
+      size.rows_by_frame += samples - 1;
+    else
+      size.key_rows += segments_of(view);
     size.cell_keys += cells_of(view, samples).keys();
     for (uint32_t key = 1; key < segments_of(view); ++key) frames.push_back(view.frames[key]);
   }
@@ -186,9 +189,10 @@ ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t sa
   return size;
 }
 
-// A track whose keys' rows are listed from `first_key` on in key_rows: its key frames
-// and, if its keys are dense, its column in rows_by_frame, else its cells' keys: the
-// key holding each cell's first frame (and the last frame's, the end), in one pass.
+// A track whose keys' rows are listed from `first_key` on in key_rows (while the table
+// is built: every track's): its key frames and, if its keys are dense, its column in
+// rows_by_frame, else its cells' keys: the key holding each cell's first frame (and
+// the last frame's, the end), in one pass.
 TableChannel::Track track_rows(TableChannel& channel, uint32_t first_key, const codec::TrackView& view,
                                uint32_t samples) {
   TableChannel::Track t;
@@ -290,6 +294,23 @@ void check_channel(const CompressedClip& clip, const char* kind, const std::vect
   }
 }
 
+// Once every row is written: key_rows only for the tracks whose rows are not found by
+// frame (a dense track's are, through rows_by_frame).
+void keep_key_rows_not_dense(TableChannel& channel, const std::vector<codec::TrackView>& views,
+                             const ChannelSize& size) {
+  std::vector<uint32_t> kept;
+  kept.reserve(size.key_rows);  // (exactly: bytes_for)
+  for (size_t j = 0; j < views.size(); ++j) {
+    TableChannel::Track& t = channel.tracks[j];
+    const uint32_t first = t.first_key;
+    t.first_key = t.column != TableChannel::kSearch ? TableChannel::kSearch : uint32_t(kept.size());
+    if (t.column == TableChannel::kSearch)
+      kept.insert(kept.end(), channel.key_rows.begin() + first,
+                  channel.key_rows.begin() + first + segments_of(views[j]));
+  }
+  channel.key_rows = std::move(kept);
+}
+
 template <class AddTrack>
 void add_channel(TableChannel& channel, const CompressedClip& clip, const char* kind,
                  const std::vector<codec::TrackView>& views, AddTrack add_track) {
@@ -315,6 +336,7 @@ void add_channel(TableChannel& channel, const CompressedClip& clip, const char* 
       fail_track(clip, j, kind, e);
     }
   }
+  keep_key_rows_not_dense(channel, views, size);
 }
 
 // The bytes a table with these channel sizes holds (SegmentTable::bytes).
@@ -322,9 +344,9 @@ size_t table_bytes(const std::array<ChannelSize, 3>& sizes, const std::array<siz
                    size_t joints) {
   size_t bytes = sizeof(SegmentTable::Rows);
   for (size_t c = 0; c < 3; ++c)
-    bytes += sizes[c].rows * ((widths[c] + TableChannel::kFrameFloats) * sizeof(float) + sizeof(uint32_t)) +
+    bytes += sizes[c].rows * (widths[c] + TableChannel::kFrameFloats) * sizeof(float) +
              (sizes[c].rows_by_frame + sizes[c].cell_keys) * sizeof(uint32_t) +
-             joints * sizeof(TableChannel::Track) + widths[c] +
+             sizes[c].key_rows * sizeof(uint32_t) + joints * sizeof(TableChannel::Track) + widths[c] +
              sizes[c].step_frames * sizeof(TableChannel::StepFrame) + sizes[c].step_rows * sizeof(uint32_t);
   return bytes;
 }

@@ -41,8 +41,7 @@ inline std::array<float*, kVectorLaneStreams> lane_streams(const VectorStore& v)
 // track's first segment (row j: joint j's), then the segments entered at each key
 // frame after 0, frame after frame, joint after joint (step_frames), so that stepping
 // from one key frame to the next reads the rows and their joints as streams,
-// with no key looked up, and the rows a frame needs lie near each other. key_rows
-// gives the row of any (track, key).
+// with no key looked up, and the rows a frame needs lie near each other.
 //
 // An animated track with a key every few frames also has the row of each frame it can
 // be sampled at (0 … the clip's samples − 2: runtime/frame_position.h), frame after
@@ -51,13 +50,14 @@ inline std::array<float*, kVectorLaneStreams> lane_streams(const VectorStore& v)
 // search. One with sparser keys (whose frames would outnumber its segments
 // kMaxFramesPerRow times) has, instead, the key at every 2^cell_shift-th frame, at most
 // one per segment, so that the table's memory stays proportional to the clip's keys: a
-// frame's key is searched between those of its cell's ends, among the few keys there.
+// frame's key is searched between those of its cell's ends, among the few keys there,
+// and key_rows gives its row (as for a track of one segment).
 struct TableChannel {
   static constexpr uint32_t kSearch = UINT32_MAX;  // search the track's frames
   static constexpr uint32_t kMaxFramesPerRow = 4;
   static constexpr uint32_t kOneCell = 31;  // cell_shift of a track of one segment: key 0
   struct Track {
-    uint32_t first_key = 0;            // its rows by key start here in key_rows
+    uint32_t first_key = kSearch;      // not dense: its rows by key start here in key_rows
     uint32_t column = kSearch;         // its column in rows_by_frame (or searched)
     uint32_t first_cell = 0;           // searched: its keys by cell start here in cell_keys
     uint32_t cell_shift = kOneCell;    // searched: cell c holds frames [c, c + 1) · 2^cell_shift
@@ -84,7 +84,7 @@ struct TableChannel {
   };
   std::vector<uint8_t> slots;           // the stream of each value of a row
   std::vector<float> values;            // the rows, stride() floats each
-  std::vector<uint32_t> key_rows;       // each track's rows, key after key (Track::first_key)
+  std::vector<uint32_t> key_rows;       // the rows of the tracks not dense, key after key
   std::vector<uint32_t> rows_by_frame;  // dense tracks': [frame · columns + column], the row holding frame
   uint32_t columns = 0;                 // tracks with rows by frame
   std::vector<uint32_t> cell_keys;  // searched tracks': the key holding each cell's first frame, and an end
@@ -122,7 +122,10 @@ struct TableChannel {
     return {std::bit_cast<int32_t>(row[width]), std::bit_cast<int32_t>(row[width + 1])};
   }
   Frames frames(size_t index) const { return frames_after(row(index), width()); }
-  const float* row(const Track& t, uint32_t key) const { return row(key_rows[size_t(t.first_key) + key]); }
+  // The row of track t's segment `key` (below its key count − 1).
+  uint32_t row_of_key(const Track& t, uint32_t key) const {
+    return t.column != kSearch ? row_at(t, t.frames[key]) : key_rows[size_t(t.first_key) + key];
+  }
 };
 
 }  // namespace runtime
