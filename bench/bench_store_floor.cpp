@@ -39,36 +39,35 @@ void report(benchmark::State& state, size_t rows) {
       benchmark::Counter(stores, benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-// Row after row, as runtime/context.cpp's frame step: each store to another stream.
-void store_floor_scattered(benchmark::State& state) {
+// Cycles through the row sets, calling store(lanes, values, joints, rows) for each.
+template <class Store>
+void run_lane_stores(benchmark::State& state, Store store) {
   const Rows rows(size_t(state.range(0)));
   std::vector<float> lanes(kStreams * kStride);
   size_t set = 0;
   for (auto _ : state) {
-    const float* row = rows.values.data() + set * rows.per_set * kStreams;
-    const uint32_t* joints = rows.joints.data() + set * rows.per_set;
-    for (size_t r = 0; r < rows.per_set; ++r, row += kStreams)
-      for (size_t s = 0; s < kStreams; ++s) lanes[s * kStride + joints[r]] = row[s];
+    store(lanes.data(), rows.values.data() + set * rows.per_set * kStreams,
+          rows.joints.data() + set * rows.per_set, rows.per_set);
     benchmark::ClobberMemory();
     set = (set + 1) % kRowSets;
   }
   report(state, rows.per_set);
 }
 
+// Row after row, as runtime/context.cpp's frame step: each store to another stream.
+void store_floor_scattered(benchmark::State& state) {
+  run_lane_stores(state, [](float* lanes, const float* row, const uint32_t* joints, size_t rows) {
+    for (size_t r = 0; r < rows; ++r, row += kStreams)
+      for (size_t s = 0; s < kStreams; ++s) lanes[s * kStride + joints[r]] = row[s];
+  });
+}
+
 // The same stores, stream after stream: consecutive ones mostly share a line.
 void store_floor_by_stream(benchmark::State& state) {
-  const Rows rows(size_t(state.range(0)));
-  std::vector<float> lanes(kStreams * kStride);
-  size_t set = 0;
-  for (auto _ : state) {
-    const float* values = rows.values.data() + set * rows.per_set * kStreams;
-    const uint32_t* joints = rows.joints.data() + set * rows.per_set;
+  run_lane_stores(state, [](float* lanes, const float* values, const uint32_t* joints, size_t rows) {
     for (size_t s = 0; s < kStreams; ++s)
-      for (size_t r = 0; r < rows.per_set; ++r) lanes[s * kStride + joints[r]] = values[r * kStreams + s];
-    benchmark::ClobberMemory();
-    set = (set + 1) % kRowSets;
-  }
-  report(state, rows.per_set);
+      for (size_t r = 0; r < rows; ++r) lanes[s * kStride + joints[r]] = values[r * kStreams + s];
+  });
 }
 
 // The same bytes to one place, contiguous (the compiler's vector stores).

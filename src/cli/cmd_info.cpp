@@ -58,6 +58,25 @@ TrackCounts count_tracks(const std::vector<std::vector<T>>& tracks) {
   return c;
 }
 
+// What every clip has, source or compressed: JSON fields and the text lines.
+template <class Clip>
+void add_clip_fields(JsonObject& o, const std::string& path, const Clip& clip) {
+  o.add("file", path)
+      .add("name", clip.name)
+      .add("joints", double(clip.num_joints()))
+      .add("roots", double(clip.skeleton.num_roots()))
+      .add("samples", double(clip.num_samples))
+      .add("sample_rate", clip.sample_rate)
+      .add("duration", clip.duration());
+}
+template <class Clip>
+void print_clip_lines(const std::string& path, const char* what, const Clip& clip) {
+  std::printf("%s: %s '%s'\n", path.c_str(), what, clip.name.c_str());
+  std::printf("  joints       %zu (%zu root%s)\n", clip.num_joints(), clip.skeleton.num_roots(),
+              clip.skeleton.num_roots() == 1 ? "" : "s");
+  std::printf("  samples      %u at %g Hz, %.6g s\n", clip.num_samples, clip.sample_rate, clip.duration());
+}
+
 bool is_vela_file(const std::string& path) {
   const std::string suffix = ".vela";
   if (path.size() < suffix.size()) return false;
@@ -86,14 +105,8 @@ int info_of_compressed(const std::string& path, bool json) {
                      s = count_headers(clip.scales);
   if (json) {
     JsonObject o;
-    o.add("file", path)
-        .add("name", clip.name)
-        .add("joints", double(clip.num_joints()))
-        .add("roots", double(clip.skeleton.num_roots()))
-        .add("samples", double(clip.num_samples))
-        .add("sample_rate", clip.sample_rate)
-        .add("duration", clip.duration())
-        .add("codec", codec_name(clip.codec))
+    add_clip_fields(o, path, clip);
+    o.add("codec", codec_name(clip.codec))
         .add("variant", variant_name(clip.variant))
         .add("error_tolerance", clip.error_tolerance)
         .add("shell_distance", clip.shell_distance)
@@ -111,10 +124,7 @@ int info_of_compressed(const std::string& path, bool json) {
     std::printf("%s\n", o.str().c_str());
     return 0;
   }
-  std::printf("%s: compressed clip '%s'\n", path.c_str(), clip.name.c_str());
-  std::printf("  joints       %zu (%zu root%s)\n", clip.num_joints(), clip.skeleton.num_roots(),
-              clip.skeleton.num_roots() == 1 ? "" : "s");
-  std::printf("  samples      %u at %g Hz, %.6g s\n", clip.num_samples, clip.sample_rate, clip.duration());
+  print_clip_lines(path, "compressed clip", clip);
   std::printf("  codec        %s, decoder %s\n", codec_name(clip.codec), variant_name(clip.variant));
   if (clip.shell_distance > 0)
     std::printf("  guarantee    error <= %g at %g units from each joint\n", clip.error_tolerance,
@@ -143,14 +153,8 @@ int run_info(Args& args) {
   const TrackCounts s = count_tracks(clip.scales);
   if (json) {
     JsonObject o;
-    o.add("file", path)
-        .add("name", clip.name)
-        .add("joints", double(clip.num_joints()))
-        .add("roots", double(clip.skeleton.num_roots()))
-        .add("samples", double(clip.num_samples))
-        .add("sample_rate", clip.sample_rate)
-        .add("duration", clip.duration())
-        .add("raw_bytes", double(clip.raw_bytes()))
+    add_clip_fields(o, path, clip);
+    o.add("raw_bytes", double(clip.raw_bytes()))
         .add("animated_rotations", double(r.animated))
         .add("constant_rotations", double(r.constant))
         .add("animated_translations", double(t.animated))
@@ -161,10 +165,7 @@ int run_info(Args& args) {
     std::printf("%s\n", o.str().c_str());
     return 0;
   }
-  std::printf("%s: clip '%s'\n", path.c_str(), clip.name.c_str());
-  std::printf("  joints       %zu (%zu root%s)\n", clip.num_joints(), clip.skeleton.num_roots(),
-              clip.skeleton.num_roots() == 1 ? "" : "s");
-  std::printf("  samples      %u at %g Hz, %.6g s\n", clip.num_samples, clip.sample_rate, clip.duration());
+  print_clip_lines(path, "clip", clip);
   std::printf("  raw size     %llu bytes\n", static_cast<unsigned long long>(clip.raw_bytes()));
   std::printf("  tracks       animated / constant (within %g)\n", kConstantEpsilon);
   std::printf("    rotation     %zu / %zu\n", r.animated, r.constant);

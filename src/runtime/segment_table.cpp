@@ -156,6 +156,9 @@ struct Cells {
   uint32_t count = 0;                                           // cells covering frames 0 … samples − 2
   uint32_t keys() const { return count == 0 ? 0 : count + 1; }  // (and an end)
 };
+// (A shift of kOneCell marks a track of one segment: a searched track's is at most
+// log2 of the samples, which runtime::check_clip_shape bounds by 2^24.)
+static_assert(TableChannel::kOneCell > 24, "a searched track's cell shift could be kOneCell");
 Cells cells_of(const codec::TrackView& view, uint32_t samples) {
   const uint32_t segments = segments_of(view);
   if (segments < 2 || dense_keys(view, samples)) return {};
