@@ -121,12 +121,13 @@ template <class O, Variant V>
   const F theta2 = O::fma(vz, vz, O::fma(vy, vy, vx * vx));
   F k, w;
   if constexpr (V == Variant::expmap_poly) {
-    // a = |v|/4: sin(|v|/2)/|v| = sinc(a)·cos(a)/2 and cos(|v|/2) = cos²a − a²sinc²a.
-    const F a2 = theta2 * O::splat(1.0f / 16.0f);
-    const F sinc = horner<O>(a2, poly::kSinc8);
-    const F cosa = horner<O>(a2, poly::kCos8);
-    k = sinc * cosa * O::splat(0.5f);
-    w = O::fma(cosa, cosa, -(a2 * sinc * sinc));
+    // a = |v|/4: sin(|v|/2)/|v| = sinc(a)·cos(a)/2 and cos(|v|/2) = cos²a − a²sinc²a,
+    // with the polynomials in |v|² = 16a² and the sinc halved (poly::kHalfSinc8InTheta2),
+    // so a²sinc²a = (|v|²/4)·(sinc/2)².
+    const F half_sinc = horner<O>(theta2, poly::kHalfSinc8InTheta2.c);
+    const F cosa = horner<O>(theta2, poly::kCos8InTheta2.c);
+    k = half_sinc * cosa;
+    w = O::fma(cosa, cosa, -(theta2 * O::splat(0.25f) * half_sinc * half_sinc));
   } else {
     const F theta = O::sqrt(theta2);
     F sn, cs;

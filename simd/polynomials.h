@@ -22,6 +22,22 @@ constexpr float kSinc8[5] = {9.9999999573e-01f, -1.6666657992e-01f, 8.3330510635
 constexpr float kCos8[5] = {9.9999995347e-01f, -4.9999905347e-01f, 4.1663584693e-02f, -1.3853704309e-03f,
                             2.3153931665e-05f};
 
+// The exp-map kernel evaluates those two in |v|² = 16a² (one multiply fewer on its
+// dependent chain), the sinc's halved: coefficient k scaled by 16^−k (and ½), so that
+// the results are those in a², halved, bit for bit (scaling by a power of two is exact).
+template <unsigned N>
+struct Coefficients {
+  float c[N];
+};
+template <unsigned N>
+constexpr Coefficients<N> scaled_for_theta2(const float (&c)[N], float scale) {
+  Coefficients<N> out{};
+  for (unsigned k = 0; k < N; ++k, scale /= 16.0f) out.c[k] = c[k] * scale;
+  return out;
+}
+constexpr Coefficients<5> kHalfSinc8InTheta2 = scaled_for_theta2(kSinc8, 0.5f);
+constexpr Coefficients<5> kCos8InTheta2 = scaled_for_theta2(kCos8, 1.0f);
+
 // Optimized nlerp between q and e (90° apart in 4D): the blend weight
 // t' = t + t(t − ½)(t − 1)·k(s), s = (t − ½)², k(s) = Σ c_k s^k. Kapoulkine's
 // constants at dot = 0 (k = 0.848013 + 1.0904 s) give 7.8e-4 rad; this cubic in s
