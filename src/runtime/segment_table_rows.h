@@ -9,7 +9,6 @@
 #include <span>
 #include <vector>
 
-#include "codec/track_view.h"
 #include "runtime/context_state.h"
 #include "vela/segment_table.h"
 
@@ -70,6 +69,7 @@ struct TableChannel {
   struct Frames {
     int32_t frame0 = 0, frame1 = 0;  // where a row's segment begins and ends
   };
+  static constexpr size_t kFrameFloats = 2;  // a row's Frames, after its values
   // Playing forward onto or a few frames past the frame where a Context's window of
   // fresh frames ends (the next frame where some segment begins), the stale lanes are
   // exactly the tracks with a segment begun from that frame to the one played. step_frames lists
@@ -91,7 +91,6 @@ struct TableChannel {
   std::vector<Track> tracks;        // one per joint
   std::vector<StepFrame> step_frames;  // (empty if no segment begins after frame 0)
   std::vector<uint32_t> step_joints;
-  static constexpr size_t kFrameFloats = 2;
   size_t width() const { return slots.size(); }                  // values a row holds
   size_t stride() const { return slots.size() + kFrameFloats; }  // floats a row takes
   size_t rows() const { return values.size() / stride(); }
@@ -105,10 +104,10 @@ struct TableChannel {
   // The last key at or before `frame` from its cell's first key to the next cell's.
   uint32_t searched_key(const Track& t, uint32_t frame) const {
     const uint32_t* cell = cell_keys.data() + t.first_cell + (frame >> t.cell_shift);
-    const uint32_t* key_frames = t.frames.data();
-    return uint32_t(std::upper_bound(key_frames + cell[0] + 1, key_frames + cell[1] + 1, frame) -
-                    key_frames) -
-           1;
+    const uint32_t* after_first = t.frames.data() + cell[0] + 1;  // the keys after the cell's first key …
+    const uint32_t* after_last = t.frames.data() + cell[1] + 1;   // … to the next cell's first key, with it
+    const uint32_t* past = std::upper_bound(after_first, after_last, frame);
+    return uint32_t(past - t.frames.data()) - 1;
   }
   // The entry of step_frames at `frame` (or the first after it; the end entry if none).
   uint32_t step_frame_index(int32_t frame) const {
