@@ -60,8 +60,8 @@ struct CompressedClip {
 
   Codec codec = Codec::velocity;
   Variant variant = Variant::slerp180_poly7;  // the decoder the error was measured through
-  double error_tolerance = 0.01;               // the guarantee, clip units
-  double shell_distance = 3.0;                 // 0: per-joint vertex distances
+  double error_tolerance = 0.01;              // the guarantee, clip units
+  double shell_distance = 3.0;                // 0: per-joint vertex distances
 
   std::vector<TrackHeader> rotations;     // one per joint
   std::vector<TrackHeader> translations;  // one per joint
@@ -76,6 +76,8 @@ struct CompressedClip {
   size_t num_joints() const { return skeleton.num_joints(); }
   double duration() const { return num_samples > 1 ? double(num_samples - 1) / sample_rate : 0.0; }
   uint64_t total_keys() const { return key_frames.size(); }
+  // The source clip's size by ACL's convention (RawClip::raw_bytes): joints × samples × 40.
+  uint64_t raw_bytes() const { return uint64_t(num_joints()) * num_samples * 40u; }
 };
 
 const char* codec_name(Codec codec);

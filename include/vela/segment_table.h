@@ -26,7 +26,7 @@ namespace vela {
 // without searching them and reads their rows one after the other. A Context given
 // the table copies a row where it would decode a key: poses are bit for bit the
 // same, on any ISA. The price is memory: bytes(), several times the compressed clip
-// (about 54 bytes a key with a slerp180 variant, 43 with expmap, on the shared
+// (about 55 bytes a key with a slerp180 variant, 43–44 with expmap, on the shared
 // clips; the README's "Segment tables" has their figures), though still a fraction
 // of the raw clip.
 //

@@ -16,12 +16,8 @@
 namespace vela::cli {
 namespace {
 
-bool ends_with(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
-
 RawClip read_input(const std::string& path) {
-  if (ends_with(path, ".vela")) return decode_to_raw(load_vela(path));
+  if (is_vela_path(path)) return decode_to_raw(load_vela(path));
   return read_clip(path);
 }
 

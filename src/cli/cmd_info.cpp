@@ -9,7 +9,6 @@
 // clip's, its keys, and its tracks as the compressor kept them (animated, constant, or
 // the bind pose's).
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -77,14 +76,6 @@ void print_clip_lines(const std::string& path, const char* what, const Clip& cli
   std::printf("  samples      %u at %g Hz, %.6g s\n", clip.num_samples, clip.sample_rate, clip.duration());
 }
 
-bool is_vela_file(const std::string& path) {
-  const std::string suffix = ".vela";
-  if (path.size() < suffix.size()) return false;
-  std::string end = path.substr(path.size() - suffix.size());
-  for (char& c : end) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return end == suffix;
-}
-
 struct HeaderCounts {
   size_t animated = 0, constant = 0, bind = 0;
 };
@@ -98,7 +89,7 @@ HeaderCounts count_headers(const std::vector<TrackHeader>& tracks) {
 
 int info_of_compressed(const std::string& path, bool json) {
   const CompressedClip clip = load_vela(path);
-  const uint64_t raw = uint64_t(clip.num_joints()) * clip.num_samples * 40u;  // (RawClip::raw_bytes)
+  const uint64_t raw = clip.raw_bytes();
   const uint64_t bytes = compressed_size(clip);
   const double ratio = bytes ? double(raw) / double(bytes) : 0.0;
   const HeaderCounts r = count_headers(clip.rotations), t = count_headers(clip.translations),
@@ -146,7 +137,7 @@ int run_info(Args& args) {
   const bool json = args.take_flag("--json");
   const std::string path = args.take_positional("FILE");
   args.finish();
-  if (is_vela_file(path)) return info_of_compressed(path, json);
+  if (is_vela_path(path)) return info_of_compressed(path, json);
   const RawClip clip = read_clip(path);
   const TrackCounts r = count_tracks(clip.rotations);
   const TrackCounts t = count_tracks(clip.translations);

@@ -35,6 +35,12 @@ struct Command {
 
 std::vector<Command>& commands();
 
+inline bool ends_with(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+// Whether `path` names a compressed clip (.vela) rather than a source clip.
+inline bool is_vela_path(const std::string& path) { return ends_with(path, ".vela"); }
+
 struct Register {
   Register(std::string name, std::string usage, std::function<int(Args&)> run) {
     commands().push_back({std::move(name), std::move(usage), std::move(run)});

@@ -192,6 +192,12 @@ ChannelSize channel_size(const std::vector<codec::TrackView>& views, uint32_t sa
   return size;
 }
 
+// Moves `key` on to the segment holding `frame` (frames visited in increasing order:
+// one pass over the track's keys, as codec::segment_key finds them).
+void advance_to_segment(std::span<const uint32_t> frames, uint32_t frame, uint32_t& key) {
+  while (size_t(key) + 2 < frames.size() && frames[key + 1] <= frame) ++key;
+}
+
 // A track whose keys' rows are listed from `first_key` on in key_rows (while the table
 // is built: every track's): its key frames and, if its keys are dense, its column in
 // rows_by_frame, else its cells' keys: the key holding each cell's first frame (and
@@ -210,22 +216,20 @@ TableChannel::Track track_rows(TableChannel& channel, uint32_t first_key, const 
   t.first_cell = uint32_t(channel.cell_keys.size());
   uint32_t key = 0;
   for (uint32_t c = 0; c < cells.keys(); ++c) {
-    const uint32_t frame = std::min<uint64_t>(uint64_t(c) << cells.shift, samples - 2);
-    while (size_t(key) + 2 < t.frames.size() && t.frames[key + 1] <= frame) ++key;
+    advance_to_segment(t.frames, std::min<uint64_t>(uint64_t(c) << cells.shift, samples - 2), key);
     channel.cell_keys.push_back(key);
   }
   return t;
 }
 
-// Each dense track's row of each frame: that of the segment holding it, as
-// codec::segment_key finds it (one pass: the frames increase). key_rows: laid out.
+// Each dense track's row of each frame: that of the segment holding it. key_rows: laid out.
 void fill_rows_by_frame(TableChannel& channel, uint32_t samples) {
   channel.rows_by_frame.assign(size_t(channel.columns) * (samples - 1), 0);  // (exactly: bytes_for)
   for (const TableChannel::Track& t : channel.tracks) {
     if (t.column == TableChannel::kSearch) continue;
     uint32_t key = 0;
     for (uint32_t frame = 0; frame + 1 < samples; ++frame) {
-      while (size_t(key) + 2 < t.frames.size() && t.frames[key + 1] <= frame) ++key;
+      advance_to_segment(t.frames, frame, key);
       channel.rows_by_frame[size_t(frame) * channel.columns + t.column] =
           channel.key_rows[size_t(t.first_key) + key];
     }
@@ -305,11 +309,13 @@ void keep_key_rows_not_dense(TableChannel& channel, const std::vector<codec::Tra
   kept.reserve(size.key_rows);  // (exactly: bytes_for)
   for (size_t j = 0; j < views.size(); ++j) {
     TableChannel::Track& t = channel.tracks[j];
-    const uint32_t first = t.first_key;
-    t.first_key = t.column != TableChannel::kSearch ? TableChannel::kSearch : uint32_t(kept.size());
-    if (t.column == TableChannel::kSearch)
-      kept.insert(kept.end(), channel.key_rows.begin() + first,
-                  channel.key_rows.begin() + first + segments_of(views[j]));
+    const auto first = channel.key_rows.begin() + t.first_key;
+    if (t.column != TableChannel::kSearch) {
+      t.first_key = TableChannel::kSearch;  // (found by frame)
+      continue;
+    }
+    t.first_key = uint32_t(kept.size());
+    kept.insert(kept.end(), first, first + segments_of(views[j]));
   }
   channel.key_rows = std::move(kept);
 }
