@@ -41,36 +41,57 @@ using testing::same_bits;
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
 constexpr Codec kCodecs[] = {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe};
 
-// Every stream the variant reads, of every joint's lanes, and the frames hold the
-// same bits: the poses could agree while a lane's frames differ (refreshed on every
-// call, say).
+// Every stream the variant reads, of every joint's lanes, and frame0 hold the same
+// bits: the poses could agree while a lane's frames differ (refreshed on every call,
+// say). frame1 too, or (a frame step leaves it behind: runtime/context.cpp, step_row)
+// at most frame0, so that the lane reads as stale for every frame until a search
+// copies it whole.
 bool same_lanes(Context& tabled, Context& plain) {
   const Context::State &x = tabled.state(), &y = plain.state();
   const auto same = [&](const void* p, const void* q) { return std::memcmp(p, q, x.joints * 4) == 0; };
-  bool all = same(x.rotation.frame0, y.rotation.frame0) && same(x.rotation.frame1, y.rotation.frame1);
+  const auto same_or_behind = [&](const int32_t* f0, const int32_t* f1, const int32_t* plain_f1) {
+    for (size_t j = 0; j < x.joints; ++j)
+      if (f1[j] != plain_f1[j] && f1[j] > f0[j]) return false;
+    return true;
+  };
+  bool all = same(x.rotation.frame0, y.rotation.frame0) &&
+             same_or_behind(x.rotation.frame0, x.rotation.frame1, y.rotation.frame1);
   for (const uint8_t slot : x.table->rotation.slots)
     all = all && same(runtime::lane_streams(x.rotation)[slot], runtime::lane_streams(y.rotation)[slot]);
   for (const auto& [v, w] : {std::pair{&x.translation, &y.translation}, std::pair{&x.scale, &y.scale}}) {
-    all = all && same(v->frame0, w->frame0) && same(v->frame1, w->frame1);
+    all = all && same(v->frame0, w->frame0) && same_or_behind(v->frame0, v->frame1, w->frame1);
     for (size_t slot = 0; slot < runtime::kVectorLaneStreams; ++slot)
       all = all && same(runtime::lane_streams(*v)[slot], runtime::lane_streams(*w)[slot]);
   }
   return all;
 }
 
-// Each channel's window of fresh frames is what its lanes say (simd frame_window): no
-// wider (a stale lane would be played), no narrower (a refresh would search for nothing).
-bool windows_match_lanes(Context& context) {
-  const Context::State& x = context.state();
+// Each channel's window of fresh frames is what the lanes of `lanes` (a decoding
+// context at the same time, whose frames are the segments') say (simd frame_window):
+// no wider (a stale lane would be played), no narrower (a refresh would search for
+// nothing).
+bool windows_match_lanes(Context& context, Context& lanes) {
+  const Context::State &x = context.state(), &y = lanes.state();
   bool all = true;
   for (const auto& [fresh, frame0, frame1] :
-       {std::tuple{x.fresh_rotation, x.rotation.frame0, x.rotation.frame1},
-        std::tuple{x.fresh_translation, x.translation.frame0, x.translation.frame1},
-        std::tuple{x.fresh_scale, x.scale.frame0, x.scale.frame1}}) {
-    const simd::FrameWindow w = x.kernels->frame_window(frame0, frame1, x.padded);
+       {std::tuple{x.fresh_rotation, y.rotation.frame0, y.rotation.frame1},
+        std::tuple{x.fresh_translation, y.translation.frame0, y.translation.frame1},
+        std::tuple{x.fresh_scale, y.scale.frame0, y.scale.frame1}}) {
+    const simd::FrameWindow w = y.kernels->frame_window(frame0, frame1, y.padded);
     all = all && fresh.from == w.from && fresh.until == w.until;
   }
   return all;
+}
+
+// How many of a table context's lanes have frame1 left behind by frame steps.
+size_t lanes_behind(Context& tabled) {
+  const Context::State& x = tabled.state();
+  size_t behind = 0;
+  for (const auto& [f0, f1] :
+       {std::pair{x.rotation.frame0, x.rotation.frame1},
+        std::pair{x.translation.frame0, x.translation.frame1}, std::pair{x.scale.frame0, x.scale.frame1}})
+    for (size_t j = 0; j < x.joints; ++j) behind += f1[j] <= f0[j] ? 1 : 0;
+  return behind;
 }
 
 std::vector<Variant> variants_of(Codec codec) {
@@ -93,6 +114,7 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
       const SegmentTable table(clip, variant);
       Context tabled(table, isa);
       Context plain(clip, variant, isa);
+      size_t stepped_behind = 0;
       ASSERT_EQ(tabled.state().table, &table.rows()) << where;  // (the table in use, not ignored)
       ASSERT_TRUE(tabled.state().views.rotation.empty() && tabled.state().rotation_caches.empty() &&
                   !tabled.state().crossings)
@@ -102,10 +124,14 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
         sample(plain, t, without);
         ASSERT_TRUE(same_bits(with, without)) << where << " t=" << t;
         ASSERT_TRUE(same_lanes(tabled, plain)) << where << " t=" << t;
-        ASSERT_TRUE(windows_match_lanes(tabled)) << where << " t=" << t;
+        ASSERT_TRUE(windows_match_lanes(tabled, plain)) << where << " t=" << t;
+        ASSERT_TRUE(windows_match_lanes(plain, plain)) << where << " t=" << t;
+        stepped_behind = std::max(stepped_behind, lanes_behind(tabled));
       }
-      // Playing forward stepped onto key frames without searching the lanes.
+      // Playing forward stepped onto key frames without searching the lanes, and left
+      // frame1 behind (then searches played the same bits).
       EXPECT_GT(tabled.state().table_steps, 0u) << where;
+      EXPECT_GT(stepped_behind, 0u) << where;
       for (size_t i = 0; i < times.size(); i += 10) {
         Context cold(table, isa);
         Context cold_plain(clip, variant, isa);

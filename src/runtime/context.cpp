@@ -94,6 +94,20 @@ template <size_t kWidth>
   frame1[j] = until;
 }
 
+// The same from a frame step, but for frame1: the lane's frame1 is left at the end of
+// a segment before this one, at most its new frame0, so that the lane reads as stale
+// for every frame (find_stale) until a search copies it whole. The context's window
+// of fresh frames comes from the step frames, not from the lanes, so nothing else
+// reads frame1 until then; and a frame step is one 4-byte store fewer a row (the
+// kernel's vector loads of the lanes wait for these stores: bench/README.md, "What
+// limits").
+template <size_t kWidth>
+[[gnu::always_inline]] inline void step_row(const float* row, float* const* lanes, int32_t* frame0, size_t j,
+                                            int32_t from) {
+  for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
+  frame0[j] = from;
+}
+
 // Joint j's row of the segment holding `frame`, copied into its lanes.
 template <size_t kWidth>
 [[gnu::always_inline]] inline void copy_row_at(const TableChannel& channel, float* const* lanes,
@@ -125,10 +139,10 @@ constexpr int32_t kMaxSteppedFrames = 4;
 // lanes are the tracks with a segment begun at one of the key frames from the
 // window's end to `frame` (TableChannel::step_frames): copies those step rows, in
 // the table's order (a track with a segment begun at two of them, twice: the later
-// one stays), with no lane searched and no key looked up, and moves the window on:
-// from the last of those key frames to the next. False (nothing done) for any other
-// frame.
-bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
+// one stays), with no lane searched and no key looked up, and no frame1 written
+// (step_row), and moves the window on: from the last of those key frames to the next.
+// False (nothing done) for any other frame.
+bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, const TableChannel& channel,
                           const std::vector<float*>& lanes, uint32_t frame) {
   const int32_t past_end = int32_t(frame) - fresh.until;
   const bool near_end = fresh.from < fresh.until && past_end >= 0 && past_end < kMaxSteppedFrames;
@@ -148,10 +162,8 @@ bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, int32_t* frame1, 
     const uint32_t first = steps[at].first, stop = steps[end].first;
     const float* row = channel.row(channel.first_step_row() + first);
     const uint32_t* joints = channel.step_joints.data();
-    for (uint32_t k = first; k < stop; ++k, row += width + TableChannel::kFrameFloats) {
-      const TableChannel::Frames frames = TableChannel::frames_after(row, width);
-      copy_row<width>(row, lanes.data(), frame0, frame1, joints[k], frames.frame0, frames.frame1);
-    }
+    for (uint32_t k = first; k < stop; ++k, row += width + TableChannel::kFrameFloats)
+      step_row<width>(row, lanes.data(), frame0, joints[k], TableChannel::frames_after(row, width).frame0);
   });
   fresh = FreshFrames{steps[end - 1].frame, steps[end].frame, end};
   return true;
@@ -290,7 +302,7 @@ void Context::State::prepare_from_table(uint32_t frame) {
   const auto refresh = [&](FreshFrames& fresh, int32_t* frame0, int32_t* frame1, const TableChannel& channel,
                            const std::vector<float*>& lanes) {
     if (fresh.contains(int32_t(frame))) return;
-    if (step_past_window_end(fresh, frame0, frame1, channel, lanes, frame)) return void(++table_steps);
+    if (step_past_window_end(fresh, frame0, channel, lanes, frame)) return void(++table_steps);
     refresh_channel(
         *this, fresh, frame0, frame1, int32_t(frame),
         [&](size_t j) {

@@ -51,8 +51,10 @@ struct VectorStore {
 };
 
 // The frames [from, until) for which no lane of a channel is stale: the
-// intersection of its lanes' [frame0, frame1), recomputed after each refresh. A
-// frame inside it needs no search (on a 24 Hz clip played at 60 Hz, most poses).
+// intersection of its lanes' [frame0, frame1), recomputed after each refresh (from a
+// SegmentTable, moved on by each frame step instead, whose lanes' frame1 is then
+// behind: runtime/context.cpp, step_row). A frame inside it needs no search (on a
+// 24 Hz clip played at 60 Hz, most poses).
 struct FreshFrames {
   int32_t from = 1, until = 0;  // empty: stale for every frame
   uint32_t until_step = 0;      // from a SegmentTable: the step_frames entry at `until`, if known
