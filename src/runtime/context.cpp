@@ -10,7 +10,6 @@
 
 #include "runtime/chain_crossings.h"
 #include "runtime/context_state.h"
-#include "runtime/frame_position.h"
 #include "runtime/lane_writers.h"
 #include "runtime/segment_fetch.h"
 #include "runtime/segment_table_rows.h"
@@ -240,6 +239,8 @@ void bind_streams(Context::State& s, const CompressedClip& clip, Variant variant
   s.isa = isa;
   s.kernels = &simd::kernels_for(isa);
   s.joints = clip.num_joints();
+  s.num_samples = clip.num_samples;
+  s.sample_rate = clip.sample_rate;
   s.padded = (s.joints + simd::kBlock - 1) / simd::kBlock * simd::kBlock;
   if (s.padded == 0) s.padded = simd::kBlock;
   allocate_streams(s);
@@ -317,15 +318,9 @@ void Context::State::prepare_from_table(uint32_t frame) {
   refresh(fresh_scale, scale.frame0, scale.frame1, table->scale, scale_slots);
 }
 
-void Context::State::prepare(double time) {
-  const FramePosition pos = frame_position(*clip, time);
-  const int32_t frame = int32_t(pos.frame);
-  args.frame = frame;
-  args.frac = float(pos.frac);
-  const bool all_fresh =
-      fresh_rotation.contains(frame) && fresh_translation.contains(frame) && fresh_scale.contains(frame);
-  if (all_fresh) return;  // (most poses: no lane is stale, nothing else to do)
-  if (table) return prepare_from_table(pos.frame);
+void Context::State::refresh_stale(uint32_t lookup_frame) {
+  if (table) return prepare_from_table(lookup_frame);
+  const int32_t frame = int32_t(lookup_frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
   const auto flush_crossings = [&] { crossings->flush(*kernels, rotation); };
   const auto refresh_rotation = [&](size_t j) {
@@ -334,12 +329,12 @@ void Context::State::prepare(double time) {
     if (chained_animated(view)) {
       std::optional<codec::RotationChainCursor>& slot = *cache.chain;
       const uint32_t key =
-          key_holding(view, pos.frame, slot ? std::optional<uint32_t>(slot->key) : std::nullopt);
+          key_holding(view, lookup_frame, slot ? std::optional<uint32_t>(slot->key) : std::nullopt);
       if (!crossings->add(view, slot, key, j, *cache.snapshots))
         write_chained_rotation(rotation, j, view, *slot);
       return;
     }
-    fetch_rotation(view, bind[j].rotation, pos.frame, cache);
+    fetch_rotation(view, bind[j].rotation, lookup_frame, cache);
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
   const auto nothing = [] {};
@@ -349,7 +344,7 @@ void Context::State::prepare(double time) {
       *this, fresh_translation, translation.frame0, translation.frame1, frame,
       [&](size_t j) {
         VectorCache& cache = translation_caches[j];
-        fetch_vector(views.translation[j], bind[j].translation, pos.frame, cache);
+        fetch_vector(views.translation[j], bind[j].translation, lookup_frame, cache);
         write_vector(translation, j, cache.segment);
       },
       nothing);
@@ -357,7 +352,7 @@ void Context::State::prepare(double time) {
       *this, fresh_scale, scale.frame0, scale.frame1, frame,
       [&](size_t j) {
         VectorCache& cache = scale_caches[j];
-        fetch_vector(views.scale[j], bind[j].scale, pos.frame, cache);
+        fetch_vector(views.scale[j], bind[j].scale, lookup_frame, cache);
         write_vector(scale, j, cache.segment);
       },
       nothing);

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "runtime/frame_position.h"
 #include "runtime/segment_fetch.h"
 #include "simd/kernels.h"
 #include "vela/runtime.h"
@@ -69,7 +70,9 @@ struct Context::State {
   Isa isa = Isa::scalar;
   const simd::KernelTable* kernels = nullptr;
   size_t joints = 0;
-  size_t padded = 0;  // joints rounded up to simd::kBlock
+  size_t padded = 0;         // joints rounded up to simd::kBlock
+  uint32_t num_samples = 0;  // the clip's, here for prepare() (one load fewer before the kernel)
+  double sample_rate = 0;
 
   runtime::AlignedBytes pool;
   runtime::RotationStore rotation{};
@@ -93,8 +96,19 @@ struct Context::State {
   uint64_t table_steps = 0;  // channel refreshes from the table's frame steps, unsearched (for tests)
   std::unique_ptr<runtime::ChainCrossingBatch> crossings;  // the chained tracks' queued steps
 
-  // Refreshes every stale lane for `frame` and sets args.frame/frac.
-  void prepare(double time);
+  // Sets args.frame/frac for `time` and refreshes every stale lane: inline up to the
+  // check that none is (most poses), so that the kernel's inputs are ready soon.
+  void prepare(double time) {
+    const runtime::FramePosition pos = runtime::frame_position(num_samples, sample_rate, time);
+    const int32_t frame = int32_t(pos.frame);
+    args.frame = frame;
+    args.frac = float(pos.frac);
+    if (fresh_rotation.contains(frame) && fresh_translation.contains(frame) && fresh_scale.contains(frame))
+      return;
+    refresh_stale(pos.frame);
+  }
+  // The refresh of prepare(): every stale lane for the segment lookup frame.
+  void refresh_stale(uint32_t lookup_frame);
   // The same, copying the table's rows.
   void prepare_from_table(uint32_t frame);
   // Marks every joint stale.

@@ -17,14 +17,17 @@ struct FramePosition {
 // NaN and negative times play the first sample (as does any time with a rate that is
 // not positive: the loader refuses one). Once per pose, before the kernel: no libm
 // call; f > 0 there, so truncation is floor.
-inline FramePosition frame_position(const CompressedClip& clip, double time) {
-  const double scaled = time * clip.sample_rate;
-  if (clip.num_samples < 2 || !(time > 0) || !(scaled > 0)) return {};  // (a rate ≤ 0 or NaN: the first too)
-  const double last = double(clip.num_samples - 1);
+inline FramePosition frame_position(uint32_t num_samples, double sample_rate, double time) {
+  const double scaled = time * sample_rate;
+  if (num_samples < 2 || !(time > 0) || !(scaled > 0)) return {};  // (a rate ≤ 0 or NaN: the first too)
+  const double last = double(num_samples - 1);
   const double f = scaled < last ? scaled : last;
   uint32_t frame = uint32_t(f);
-  if (frame > clip.num_samples - 2) frame = clip.num_samples - 2;
+  if (frame > num_samples - 2) frame = num_samples - 2;
   return {frame, f - double(frame)};
+}
+inline FramePosition frame_position(const CompressedClip& clip, double time) {
+  return frame_position(clip.num_samples, clip.sample_rate, time);
 }
 
 }  // namespace vela::runtime
