@@ -34,7 +34,9 @@ inline int32_t stream_frame(uint32_t frame) {
   return frame >= uint32_t(kNeverFrame) ? kNeverFrame : int32_t(frame);
 }
 
-// Writable views of one track kind's streams (the kernels get const views).
+// Writable views of one track kind's streams (the kernels get const views). A
+// SegmentTable context's frame1 may be behind (step_row, runtime/context.cpp): only a
+// refresh's find_stale and frame_window may read it.
 struct RotationStore {
   float* a[4];
   float* b[4];
