@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 namespace vela::bench {
 namespace {
@@ -36,36 +37,34 @@ void report_rate(benchmark::State& state, const char* name, double per_iteration
                                             benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-[[gnu::target("avx512f")]] void store_pose_avx512(benchmark::State& state) {
-  __m512 v = _mm512_set1_ps(1.0f);
+// One pose's output stores, kBytes a store: GCC's generic vectors, inlined into a
+// function compiled for the ISA, become its whole-vector stores.
+template <size_t kBytes>
+[[gnu::always_inline]] inline void store_poses(benchmark::State& state) {
+  using Vector [[gnu::vector_size(kBytes)]] = float;
+  constexpr size_t kFloats = kBytes / sizeof(float);
+  Vector v = Vector{} + 1.0f;
   for (auto _ : state) {
-    for (size_t b = 0; b < kLanes; b += 16)
-      for (size_t s = 0; s < kOutputStreams; ++s) _mm512_store_ps(g_output + s * kStride + b, v);
+    for (size_t b = 0; b < kLanes; b += kFloats)
+      for (size_t s = 0; s < kOutputStreams; ++s) std::memcpy(g_output + s * kStride + b, &v, kBytes);
     benchmark::ClobberMemory();
-    v = _mm512_add_ps(v, v);
+    v = v + v;
   }
 }
+[[gnu::target("avx512f")]] void store_poses_avx512(benchmark::State& state) { store_poses<64>(state); }
+[[gnu::target("avx2")]] void store_poses_avx2(benchmark::State& state) { store_poses<32>(state); }
 
-[[gnu::target("avx2")]] void store_pose_avx2(benchmark::State& state) {
-  __m256 v = _mm256_set1_ps(1.0f);
-  for (auto _ : state) {
-    for (size_t b = 0; b < kLanes; b += 8)
-      for (size_t s = 0; s < kOutputStreams; ++s) _mm256_store_ps(g_output + s * kStride + b, v);
-    benchmark::ClobberMemory();
-    v = _mm256_add_ps(v, v);
-  }
+template <void (*kStore)(benchmark::State&)>
+void store_floor_vector(benchmark::State& state, bool supported, const char* missing) {
+  if (!supported) return state.SkipWithError(missing);
+  kStore(state);
+  report_rate(state, "ns_per_64_bytes", double(kOutputStreams * kLanes / 16));
 }
-
 void store_floor_vector_avx512(benchmark::State& state) {
-  if (!has_avx512()) return state.SkipWithError("this CPU has no AVX-512");
-  store_pose_avx512(state);
-  report_rate(state, "ns_per_64_bytes", double(kOutputStreams * kLanes / 16));
+  store_floor_vector<store_poses_avx512>(state, has_avx512(), "this CPU has no AVX-512");
 }
-
 void store_floor_vector_avx2(benchmark::State& state) {
-  if (!has_avx2()) return state.SkipWithError("this CPU has no AVX2");
-  store_pose_avx2(state);
-  report_rate(state, "ns_per_64_bytes", double(kOutputStreams * kLanes / 16));
+  store_floor_vector<store_poses_avx2>(state, has_avx2(), "this CPU has no AVX2");
 }
 
 // One link: load the block, add, write it back as `kind` says; the next link's load

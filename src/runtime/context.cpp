@@ -84,22 +84,13 @@ void give_cursor_slots(const std::vector<codec::TrackView>& views, std::vector<C
 }
 
 // Copies `row` (kWidth values: `lanes`, the stream of each) into joint j's lanes and
-// its frames: a key crossing is this copy.
-template <size_t kWidth>
-[[gnu::always_inline]] inline void copy_row(const float* row, float* const* lanes, int32_t* frame0,
-                                            int32_t* frame1, size_t j, int32_t from, int32_t until) {
-  for (size_t k = 0; k < kWidth; ++k) lanes[k][j] = row[k];
-  frame0[j] = from;
-  frame1[j] = until;
-}
-
-// The same from a frame step, but for frame1: the lane's frame1 is left at the end of
-// a segment before this one, at most its new frame0, so that the lane reads as stale
-// for every frame (find_stale) until a search copies it whole. The context's window
-// of fresh frames comes from the step frames, not from the lanes, so nothing else
-// reads frame1 until then; and a frame step is one 4-byte store fewer a row (the
-// kernel's vector loads of the lanes wait for these stores: bench/README.md, "What
-// limits").
+// frame0, where the segment begins: a frame step is this copy. The lane's frame1 is
+// left at the end of a segment before this one, at most its new frame0, so that the
+// lane reads as stale for every frame (find_stale) until a search copies it whole
+// (copy_row_at). The context's window of fresh frames comes from the step frames, not
+// from the lanes, so nothing else reads frame1 until then; and a frame step is one
+// 4-byte store fewer a row (the kernel's vector loads of the lanes wait for these
+// stores: bench/README.md, "What limits").
 template <size_t kWidth>
 [[gnu::always_inline]] inline void step_row(const float* row, float* const* lanes, int32_t* frame0, size_t j,
                                             int32_t from) {
@@ -113,7 +104,8 @@ template <size_t kWidth>
                                                int32_t* frame0, int32_t* frame1, size_t j, uint32_t frame) {
   const float* row = channel.row(channel.row_at(channel.tracks[j], frame));
   const TableChannel::Frames frames = TableChannel::frames_after(row, kWidth);
-  copy_row<kWidth>(row, lanes, frame0, frame1, j, frames.frame0, frames.frame1);
+  step_row<kWidth>(row, lanes, frame0, j, frames.frame0);
+  frame1[j] = frames.frame1;
 }
 
 // Calls copy(width) with `width`, the rows' width, as a constant, so that the copies are
@@ -390,7 +382,7 @@ Context::Context(const SegmentTable& table, Isa isa) : state_(std::make_unique<S
   s.translation_slots = slot_streams(s.table->translation, lane_streams(s.translation));
   s.scale_slots = slot_streams(s.table->scale, lane_streams(s.scale));
   for (const auto* slots : {&s.rotation_slots, &s.translation_slots, &s.scale_slots})
-    if (slots->size() != 9 && slots->size() != 8 && slots->size() != 6)  // what copy_row unrolls
+    if (slots->size() != 9 && slots->size() != 8 && slots->size() != 6)  // what step_row unrolls
       throw Error("segment table rows of " + std::to_string(slots->size()) +
                   " values: not a layout of this build");
   s.invalidate();
