@@ -13,6 +13,8 @@
 //                                      precise octahedral bound; first order)
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -157,6 +159,34 @@ TEST(QuaternionQuantization, SmallestThreeDropsTheLargestComponent) {
   const Quatd back = vq::decode_smallest_three(code, 12);
   EXPECT_GT(back.y, 0.0);
   EXPECT_LT(vela::angle_between(q, back), 1e-3);
+}
+
+// The decoder is the file format's arithmetic: it must give, bit for bit, what the
+// layout's definition gives (a 2-bit index, then the kept components in index order,
+// each decode_snorm · 1/√2; the dropped one √max(0, 1 − Σ kept²), summed in index
+// order; then normalize), for every width and any code, malformed ones included.
+TEST(QuaternionQuantization, SmallestThreeDecodesAsTheLayoutDefines) {
+  std::mt19937_64 rng(43);
+  for (int bits = 2; bits <= 20; ++bits) {
+    const uint64_t mask = (uint64_t(1) << bits) - 1;
+    for (int i = 0; i < 4000; ++i) {
+      const uint64_t code = rng() & ((uint64_t(1) << (2 + 3 * bits)) - 1);
+      Quatd expected;
+      double sum_squares = 0;
+      for (int c = 0, k = 0; c < 4; ++c) {
+        if (c == int(code & 3)) continue;
+        expected[c] =
+            vq::decode_snorm(uint32_t((code >> (2 + bits * k++)) & mask), bits) * 0.70710678118654752440;
+        sum_squares += expected[c] * expected[c];
+      }
+      expected[int(code & 3)] = std::sqrt(std::max(0.0, 1.0 - sum_squares));
+      expected = vela::normalize(expected);
+      const Quatd decoded = vq::decode_smallest_three(code, bits);
+      for (int c = 0; c < 4; ++c)
+        ASSERT_EQ(std::bit_cast<uint64_t>(decoded[c]), std::bit_cast<uint64_t>(expected[c]))
+            << "bits " << bits << ", code " << code << ", component " << c;
+    }
+  }
 }
 
 TEST(QuaternionQuantization, AxisAngleSmallRotationsAreNearlyExact) {

@@ -2,7 +2,9 @@
 // non-finite input is a caller's bug, reported as vela::Error naming the function.
 #pragma once
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <string>
 
 #include "vela/error.h"
@@ -31,6 +33,12 @@ inline double max_code(int bits) { return double((uint64_t(1) << bits) - 1); }
 
 // The largest code of the symmetric snorm mapping: codes 0 .. 2·half_range, centre = half_range.
 inline double snorm_half_range(int bits) { return double((uint64_t(1) << (bits - 1)) - 1); }
+
+// decode_unorm's and decode_snorm's values of `code` for scale = max_code(bits) and
+// half = snorm_half_range(bits), without the bits check (inline for the key decoders,
+// which check their bits once a key).
+inline double unorm_value(uint32_t code, double scale) { return std::min(double(code), scale) / scale; }
+inline double snorm_value(uint32_t code, double half) { return std::min(double(code) - half, half) / half; }
 
 }  // namespace vela::quant::detail
 

@@ -21,8 +21,7 @@ uint32_t encode_unorm(double x, int bits) {
 
 double decode_unorm(uint32_t code, int bits) {
   detail::check_bits("decode_unorm", bits, 1, 32);
-  const double scale = detail::max_code(bits);
-  return std::min(double(code), scale) / scale;
+  return detail::unorm_value(code, detail::max_code(bits));
 }
 
 // Symmetric: code = round(x·h) + h with h = 2^(bits-1) - 1, so 0 and ±1 are exact
@@ -36,8 +35,7 @@ uint32_t encode_snorm(double x, int bits) {
 
 double decode_snorm(uint32_t code, int bits) {
   detail::check_bits("decode_snorm", bits, 2, 32);
-  const double half = detail::snorm_half_range(bits);
-  return std::min(double(code) - half, half) / half;
+  return detail::snorm_value(code, detail::snorm_half_range(bits));
 }
 
 Range make_range(std::span<const double> values) {
@@ -64,12 +62,11 @@ uint32_t encode_in_range(double value, const Range& range, int bits) {
   return encode_unorm((value - range.min) / range.extent, bits);
 }
 
+// (On every key of most tracks: decode_unorm's arithmetic inline, the bits checked once.)
 double decode_in_range(uint32_t code, const Range& range, int bits) {
-  if (!(range.extent > 0)) {
-    detail::check_bits("decode_in_range", bits, 1, 32);
-    return range.min;
-  }
-  return range.min + range.extent * decode_unorm(code, bits);
+  detail::check_bits("decode_in_range", bits, 1, 32);
+  if (!(range.extent > 0)) return range.min;
+  return range.min + range.extent * detail::unorm_value(code, detail::max_code(bits));
 }
 
 }  // namespace vela::quant

@@ -96,8 +96,7 @@ OctCode encode_octahedral_precise(Vec3d unit, int bits) {
 Vec3d decode_octahedral(OctCode code, int bits) {
   detail::check_bits("decode_octahedral", bits, kMinBits, kMaxBits);
   const double half = detail::snorm_half_range(bits);
-  const auto coordinate = [half](uint32_t c) { return std::min(double(c) - half, half) / half; };
-  return from_square({coordinate(code.u), coordinate(code.v)});
+  return from_square({detail::snorm_value(code.u, half), detail::snorm_value(code.v, half)});
 }
 
 }  // namespace vela::quant

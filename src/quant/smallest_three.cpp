@@ -37,18 +37,22 @@ uint64_t encode_smallest_three(Quatd q, int bits) {
   return packer.code();
 }
 
+// (On every key of the keyframe and velocity codecs: the bits are checked once, the
+// three fields decoded with no call, in index order as the layout stores them.)
 Quatd decode_smallest_three(uint64_t code, int bits) {
   detail::check_bits("decode_smallest_three", bits, 2, 20);
-  detail::FieldUnpacker unpacker(code);
-  const int dropped = int(unpacker.take(2));
-  Quatd q;
-  double sum_squares = 0;
-  for (int i = 0; i < 4; ++i) {
-    if (i == dropped) continue;
-    q[i] = decode_snorm(unpacker.take(bits), bits) * kComponentLimit;
-    sum_squares += q[i] * q[i];
-  }
-  q[dropped] = std::sqrt(std::max(0.0, 1.0 - sum_squares));
+  const double half = detail::snorm_half_range(bits);
+  const uint64_t mask = (uint64_t(1) << bits) - 1;
+  const int dropped = int(code & 3);
+  double kept[3];
+  for (int k = 0; k < 3; ++k)
+    kept[k] = detail::snorm_value(uint32_t((code >> (2 + k * bits)) & mask), half) * kComponentLimit;
+  const double sum_squares = kept[0] * kept[0] + kept[1] * kept[1] + kept[2] * kept[2];
+  const double largest = std::sqrt(std::max(0.0, 1.0 - sum_squares));
+  // Component i is kept[i] before the dropped one and kept[i − 1] after it (selects,
+  // not a store at a computed index, which a wider load after it would wait for).
+  const Quatd q(dropped == 0 ? largest : kept[0], dropped == 1 ? largest : (dropped < 1 ? kept[0] : kept[1]),
+                dropped == 2 ? largest : (dropped < 2 ? kept[1] : kept[2]), dropped == 3 ? largest : kept[2]);
   return normalize(q);
 }
 
