@@ -72,6 +72,10 @@ uint64_t velocity_chained_track_bits(const TrackHeader& header, std::span<const 
 // velocities ("" if nothing): the loader's check of what the layout cannot show.
 std::string velocity_chained_problem(const TrackView& view);
 RotationSegment decode_expmap_key(const TrackView& view, uint32_t key);
+// The same without the poses at its ends (q and q1 left at the identity: two
+// exponentials, with libm's sine and cosine): the runtime's lanes take v0, delta and
+// the frames only.
+RotationSegment decode_expmap_key_vectors(const TrackView& view, uint32_t key);
 RotationSegment decode_keyframe_key(const TrackView& view, uint32_t key);
 
 // Any rotation track (bind: `bind` is the value) at `frame`.

@@ -81,9 +81,13 @@ Vec3d read_log(const TrackView& view, const FieldBits& bits, uint32_t key) {
 
 double distance_squared(Vec3d a, Vec3d b) { return dot(a - b, a - b); }
 
-}  // namespace
+// A key's segment without its poses, and the rotation vector it ends at.
+struct ExpmapKey {
+  RotationSegment segment;
+  Vec3d end;
+};
 
-RotationSegment decode_expmap_key(const TrackView& view, uint32_t key) {
+ExpmapKey expmap_key(const TrackView& view, uint32_t key) {
   const FieldBits bits = bits_of(view.header);
   const Vec3d a = read_log(view, bits, key), b = read_log(view, bits, key + 1);
   const Vec3d as[2] = {a, other_representative(a)}, bs[2] = {b, other_representative(b)};
@@ -98,11 +102,22 @@ RotationSegment decode_expmap_key(const TrackView& view, uint32_t key) {
   const double span = double(s.frame1 - s.frame0);
   s.v0 = as[best_a];
   s.delta = (bs[best_b] - as[best_a]) * (1.0 / span);
-  s.q = quat_exp(s.v0);
-  s.q1 = quat_exp(bs[best_b]);
   s.axis = {1, 0, 0};
   s.speed = 0;
-  return s;
+  return {s, bs[best_b]};
+}
+
+}  // namespace
+
+RotationSegment decode_expmap_key_vectors(const TrackView& view, uint32_t key) {
+  return expmap_key(view, key).segment;
+}
+
+RotationSegment decode_expmap_key(const TrackView& view, uint32_t key) {
+  ExpmapKey k = expmap_key(view, key);
+  k.segment.q = quat_exp(k.segment.v0);
+  k.segment.q1 = quat_exp(k.end);
+  return k.segment;
 }
 
 }  // namespace vela::codec

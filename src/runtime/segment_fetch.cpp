@@ -29,8 +29,8 @@ RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationC
       std::optional<codec::RotationChainCursor> from_anchor;
       return codec::chained_rotation_segment(view, key, cache.chain ? *cache.chain : from_anchor);
     }
-    case Codec::expmap:
-      return codec::decode_expmap_key(view, key);
+    case Codec::expmap:  // (the lanes take no pose)
+      return codec::decode_expmap_key_vectors(view, key);
     case Codec::keyframe:
       return codec::decode_keyframe_key(view, key);
   }
@@ -39,9 +39,9 @@ RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationC
 
 RotationSegment animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCache& cache) {
   RotationSegment s = decode_key(view, key_of(view, frame, cache.segment), cache);
-  if (s.frame1 == kForever) {
+  if (s.frame1 == kForever) {  // (no validated clip's key: its frames are below 2^24)
     const uint32_t k = s.key;
-    s = constant_rotation(s.q);
+    s = constant_rotation(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q);  // (expmap: no pose decoded)
     s.key = k;
   }
   return s;
