@@ -1,5 +1,6 @@
 #include "runtime/segment_fetch.h"
 
+#include <new>
 #include <optional>
 #include <string>
 
@@ -21,30 +22,38 @@ uint32_t key_of(const codec::TrackView& view, uint32_t frame, const Segment& cac
   return key_holding(view, frame, animated ? std::optional<uint32_t>(cached.key) : std::nullopt);
 }
 
-RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationCache& cache) {
+// The segment of `key`, decoded straight into `out` (its storage is the decoder's
+// result: a result copied from a temporary was read back with wider loads than the
+// decoder's stores, and such a load waits until they reach the cache).
+void decode_key_into(const codec::TrackView& view, uint32_t key, RotationCache& cache, RotationSegment& out) {
   switch (view.codec) {
     case Codec::velocity:
-      return codec::decode_velocity_key(view, key);
+      ::new (static_cast<void*>(&out)) RotationSegment(codec::decode_velocity_key(view, key));
+      return;
     case Codec::velocity_chained: {
       std::optional<codec::RotationChainCursor> from_anchor;
-      return codec::chained_rotation_segment(view, key, cache.chain ? *cache.chain : from_anchor);
+      ::new (static_cast<void*>(&out)) RotationSegment(
+          codec::chained_rotation_segment(view, key, cache.chain ? *cache.chain : from_anchor));
+      return;
     }
     case Codec::expmap:  // (the lanes take no pose)
-      return codec::decode_expmap_key_vectors(view, key);
+      ::new (static_cast<void*>(&out)) RotationSegment(codec::decode_expmap_key_vectors(view, key));
+      return;
     case Codec::keyframe:
-      return codec::decode_keyframe_key(view, key);
+      ::new (static_cast<void*>(&out)) RotationSegment(codec::decode_keyframe_key(view, key));
+      return;
   }
   throw Error("decode: unknown codec " + std::to_string(int(view.codec)));
 }
 
-RotationSegment animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCache& cache) {
-  RotationSegment s = decode_key(view, key_of(view, frame, cache.segment), cache);
+void animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCache& cache) {
+  RotationSegment& s = cache.segment;
+  decode_key_into(view, key_of(view, frame, s), cache, s);
   if (s.frame1 == kForever) {  // (no validated clip's key: its frames are below 2^24)
     const uint32_t k = s.key;
     s = constant_rotation(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q);  // (expmap: no pose decoded)
     s.key = k;
   }
-  return s;
 }
 
 // An animated velocity_chained track's segment, from its cursor (or, without a slot,
@@ -81,8 +90,7 @@ void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t fr
       cache.segment = codec::decode_rotation(view, frame, bind, nullptr);  // (a constant segment already)
       return;
     case TrackKind::animated:
-      cache.segment = animated_rotation(view, frame, cache);
-      return;
+      return animated_rotation(view, frame, cache);
   }
 }
 
