@@ -35,8 +35,12 @@ add_library(vela_flags INTERFACE)
 # -fno-semantic-interposition: the library is built position independent, and without
 # it g++ may not inline a global function into its own translation unit (a shared
 # library could replace it), which costs the key decoders a call per small helper.
+# -mmemset-strategy: g++'s generic tuning clears structs of 128-512 bytes (a key's
+# RotationSegment) with `rep stos`, whose start-up took a quarter of the key decoders'
+# time on the Intel Xeon of bench/HISTORY.md; vector stores instead (keyframe and
+# velocity keys decoded 14-16 % faster, random access 9-10 %).
 target_compile_options(vela_flags INTERFACE -Wall -Wextra -Wpedantic -ffp-contract=off
-                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -fno-semantic-interposition>
+                       $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict -fno-semantic-interposition -mmemset-strategy=vector_loop:512:noalign,libcall:-1:noalign>
                        $<$<BOOL:${VELA_WERROR}>:-Werror>)
 if(VELA_SANITIZE)
   # g++ 12 with -fsanitize=address reports maybe-uninitialized falsely inside the
