@@ -22,33 +22,29 @@ uint32_t key_of(const codec::TrackView& view, uint32_t frame, const Segment& cac
   return key_holding(view, frame, animated ? std::optional<uint32_t>(cached.key) : std::nullopt);
 }
 
-// The segment of `key`, decoded straight into `out` (its storage is the decoder's
-// result: a result copied from a temporary was read back with wider loads than the
-// decoder's stores, and such a load waits until they reach the cache).
-void decode_key_into(const codec::TrackView& view, uint32_t key, RotationCache& cache, RotationSegment& out) {
+RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationCache& cache) {
   switch (view.codec) {
     case Codec::velocity:
-      ::new (static_cast<void*>(&out)) RotationSegment(codec::decode_velocity_key(view, key));
-      return;
+      return codec::decode_velocity_key(view, key);
     case Codec::velocity_chained: {
       std::optional<codec::RotationChainCursor> from_anchor;
-      ::new (static_cast<void*>(&out)) RotationSegment(
-          codec::chained_rotation_segment(view, key, cache.chain ? *cache.chain : from_anchor));
-      return;
+      return codec::chained_rotation_segment(view, key, cache.chain ? *cache.chain : from_anchor);
     }
     case Codec::expmap:  // (the lanes take no pose)
-      ::new (static_cast<void*>(&out)) RotationSegment(codec::decode_expmap_key_vectors(view, key));
-      return;
+      return codec::decode_expmap_key_vectors(view, key);
     case Codec::keyframe:
-      ::new (static_cast<void*>(&out)) RotationSegment(codec::decode_keyframe_key(view, key));
-      return;
+      return codec::decode_keyframe_key(view, key);
   }
   throw Error("decode: unknown codec " + std::to_string(int(view.codec)));
 }
 
+// Decodes into the cache's segment itself (the decoder's result object: a result
+// copied from a temporary was read back with wider loads than the decoder's stores,
+// and such a load waits until they reach the cache). decode_key reads no segment.
 void animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCache& cache) {
   RotationSegment& s = cache.segment;
-  decode_key_into(view, key_of(view, frame, s), cache, s);
+  const uint32_t key = key_of(view, frame, s);
+  ::new (static_cast<void*>(&s)) RotationSegment(decode_key(view, key, cache));
   if (s.frame1 == kForever) {  // (no validated clip's key: its frames are below 2^24)
     const uint32_t k = s.key;
     s = constant_rotation(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q);  // (expmap: no pose decoded)
