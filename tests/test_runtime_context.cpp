@@ -221,6 +221,24 @@ TEST(RuntimeContext, MalformedTracksAreRejectedAtConstruction) {
   }
 }
 
+// A key that cannot be decoded (a pose width no layout has, in a clip built in memory:
+// 21 bits a component make a key wider than one read) fails where it is played, every
+// time: the segment being decoded is left blank, not half written and resumed from.
+TEST(RuntimeContext, AKeyThatCannotBeDecodedFailsEveryTime) {
+  for (const Codec codec : {Codec::keyframe, Codec::velocity}) {
+    CompressedClip clip = testing::compressed_synthetic(codec);
+    TrackHeader* animated = nullptr;
+    for (TrackHeader& h : clip.rotations)
+      if (h.kind == TrackKind::animated) animated = &h;
+    ASSERT_NE(animated, nullptr) << codec_name(codec);
+    animated->bits[0] = 21;  // smallest three: 2 to 20 bits a component
+    Context context(clip, default_variant(codec), Isa::scalar);
+    std::vector<Transformf> pose(clip.num_joints());
+    for (int attempt = 0; attempt < 3; ++attempt)
+      EXPECT_THROW(sample(context, 0.5 / clip.sample_rate, pose), Error) << codec_name(codec);
+  }
+}
+
 // A clip built in memory is not checked value by value as a loaded file is: a
 // velocity_chained track corrupted past a half turn fails where playback reaches it.
 // The failure must repeat there (no half-stepped cursor taken for a good one), and

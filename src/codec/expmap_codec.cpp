@@ -81,13 +81,9 @@ Vec3d read_log(const TrackView& view, const FieldBits& bits, uint32_t key) {
 
 double distance_squared(Vec3d a, Vec3d b) { return dot(a - b, a - b); }
 
-// A key's segment without its poses, and the rotation vector it ends at.
-struct ExpmapKey {
-  RotationSegment segment;
-  Vec3d end;
-};
-
-ExpmapKey expmap_key(const TrackView& view, uint32_t key) {
+// A key's segment without its poses; `end`: the rotation vector it ends at. (Returned
+// by value, so that the caller's object is the result: runtime/segment_fetch.cpp.)
+RotationSegment expmap_key(const TrackView& view, uint32_t key, Vec3d& end) {
   const FieldBits bits = bits_of(view.header);
   const Vec3d a = read_log(view, bits, key), b = read_log(view, bits, key + 1);
   const Vec3d as[2] = {a, other_representative(a)}, bs[2] = {b, other_representative(b)};
@@ -104,20 +100,23 @@ ExpmapKey expmap_key(const TrackView& view, uint32_t key) {
   s.delta = (bs[best_b] - as[best_a]) * (1.0 / span);
   s.axis = {1, 0, 0};
   s.speed = 0;
-  return {s, bs[best_b]};
+  end = bs[best_b];
+  return s;
 }
 
 }  // namespace
 
 RotationSegment decode_expmap_key_vectors(const TrackView& view, uint32_t key) {
-  return expmap_key(view, key).segment;
+  Vec3d end;
+  return expmap_key(view, key, end);
 }
 
 RotationSegment decode_expmap_key(const TrackView& view, uint32_t key) {
-  ExpmapKey k = expmap_key(view, key);
-  k.segment.q = quat_exp(k.segment.v0);
-  k.segment.q1 = quat_exp(k.end);
-  return k.segment;
+  Vec3d end;
+  RotationSegment s = expmap_key(view, key, end);
+  s.q = quat_exp(s.v0);
+  s.q1 = quat_exp(end);
+  return s;
 }
 
 }  // namespace vela::codec

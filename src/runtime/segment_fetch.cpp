@@ -40,11 +40,17 @@ RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationC
 
 // Decodes into the cache's segment itself (the decoder's result object: a result
 // copied from a temporary was read back with wider loads than the decoder's stores,
-// and such a load waits until they reach the cache). decode_key reads no segment.
+// and such a load waits until they reach the cache). decode_key reads no segment; if
+// it throws, the cache holds a blank segment (which no key is resumed from).
 void animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCache& cache) {
   RotationSegment& s = cache.segment;
   const uint32_t key = key_of(view, frame, s);
-  ::new (static_cast<void*>(&s)) RotationSegment(decode_key(view, key, cache));
+  try {
+    ::new (static_cast<void*>(&s)) RotationSegment(decode_key(view, key, cache));
+  } catch (...) {
+    ::new (static_cast<void*>(&s)) RotationSegment{};
+    throw;
+  }
   if (s.frame1 == kForever) {  // (no validated clip's key: its frames are below 2^24)
     const uint32_t k = s.key;
     s = constant_rotation(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q);  // (expmap: no pose decoded)
