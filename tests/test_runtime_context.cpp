@@ -205,14 +205,20 @@ TEST(RuntimeContext, ErrorsSayWhatIsWrong) {
   EXPECT_THROW(sample_reference(clip, 0.0, exact), Error);
 }
 
+// The header of the clip's last animated rotation track (null if none).
+TrackHeader* last_animated_rotation(CompressedClip& clip) {
+  TrackHeader* animated = nullptr;
+  for (TrackHeader& h : clip.rotations)
+    if (h.kind == TrackKind::animated) animated = &h;
+  return animated;
+}
+
 // A Context checks every track once, when it is built (key crossings then trust the
 // checked views): a header pointing outside the clip's arrays fails there, not mid-play.
 TEST(RuntimeContext, MalformedTracksAreRejectedAtConstruction) {
   for (const Codec codec : kCodecs) {
     CompressedClip clip = testing::compressed_synthetic(codec);
-    TrackHeader* animated = nullptr;
-    for (TrackHeader& h : clip.rotations)
-      if (h.kind == TrackKind::animated) animated = &h;
+    TrackHeader* animated = last_animated_rotation(clip);
     ASSERT_NE(animated, nullptr) << codec_name(codec);
     animated->first_key = uint32_t(clip.key_frames.size());
     EXPECT_THROW(Context(clip, default_variant(codec), Isa::scalar), Error) << codec_name(codec);
@@ -227,9 +233,7 @@ TEST(RuntimeContext, MalformedTracksAreRejectedAtConstruction) {
 TEST(RuntimeContext, AKeyThatCannotBeDecodedFailsEveryTime) {
   for (const Codec codec : {Codec::keyframe, Codec::velocity}) {
     CompressedClip clip = testing::compressed_synthetic(codec);
-    TrackHeader* animated = nullptr;
-    for (TrackHeader& h : clip.rotations)
-      if (h.kind == TrackKind::animated) animated = &h;
+    TrackHeader* animated = last_animated_rotation(clip);
     ASSERT_NE(animated, nullptr) << codec_name(codec);
     animated->bits[0] = 21;  // smallest three: 2 to 20 bits a component
     Context context(clip, default_variant(codec), Isa::scalar);
