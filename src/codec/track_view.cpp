@@ -59,11 +59,19 @@ TrackView track_view(const CompressedClip& clip, TrackType type, uint32_t joint)
   return view;
 }
 
+// Branchless (a conditional move a halving): a random seek searches every animated
+// track, and std::upper_bound's branches went the wrong way about half the time,
+// each discarding the key decodes in flight behind it.
 uint32_t segment_key(std::span<const uint32_t> frames, uint32_t frame) {
-  const auto it = std::upper_bound(frames.begin(), frames.end(), frame);
-  const ptrdiff_t index = (it - frames.begin()) - 1;
-  const ptrdiff_t last_segment = ptrdiff_t(frames.size()) - 2;
-  return uint32_t(std::clamp<ptrdiff_t>(index, 0, std::max<ptrdiff_t>(last_segment, 0)));
+  if (frames.size() < 2) return 0;
+  // The last of frames[0 .. size − 2] at or before `frame` (else the first).
+  const uint32_t* base = frames.data();
+  for (size_t count = frames.size() - 1; count > 1;) {
+    const size_t half = count / 2;
+    base = base[half] <= frame ? base + half : base;
+    count -= half;
+  }
+  return uint32_t(base - frames.data());
 }
 
 FloatRange float_range(double lo, double hi) {
