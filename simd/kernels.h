@@ -96,6 +96,33 @@ struct ChainCrossings {
 };
 using ChainCrossFn = void (*)(ChainCrossings& crossings);
 
+// Keyframe keys, batched: lane l decodes one track's segment of the keyframe codec,
+// its two smallest-three quaternions, in double, as quant::decode_smallest_three and
+// align_to do, bit for bit: each operation in the same order, and each division of a
+// field by its half range correctly rounded (a division, or on FMA ISAs a product by
+// the rounded inverse corrected by Markstein's residual step: every field of every
+// width is checked in tests/test_keyframe_keys.cpp). A random seek decodes every
+// animated track: the divisions and square roots of many keys then share each
+// instruction, and no lane waits on a branch. Structure of arrays, 64-byte aligned;
+// the kernel computes lanes [0, count) rounded up to the ISA's double width (lanes
+// past `count` are computed too, whatever they hold, and ignored). Left
+// uninitialized: callers fill what they use.
+struct KeyframeKeys {
+  static constexpr size_t kLanes = 16;
+  size_t count;
+  // In, for the segment's first key [0] and its last [1]: the three kept fields'
+  // codes and the dropped component's index (0-3), as doubles; the track's snorm
+  // half range (2^(bits-1) - 1) and its inverse, rounded to nearest.
+  alignas(64) double kept[2][3][kLanes];
+  alignas(64) double dropped[2][kLanes];
+  alignas(64) double half[kLanes];
+  alignas(64) double inverse_half[kLanes];
+  // Out, as RotationStreams holds them: a = q0, b = q1 aligned with q0.
+  alignas(64) float a[4][kLanes];
+  alignas(64) float b[4][kLanes];
+};
+using KeyframeKeysFn = void (*)(KeyframeKeys& keys);
+
 // The frames [from, until) inside every lane's [frame0, frame1): the largest frame0
 // and the smallest frame1 of `padded_count` lanes (a multiple of kBlock).
 struct FrameWindow {
@@ -110,6 +137,7 @@ struct KernelTable {
   FindStaleFn find_stale = nullptr;
   ChainCrossFn cross_chained_keys = nullptr;
   FrameWindowFn frame_window = nullptr;
+  KeyframeKeysFn decode_keyframe_keys = nullptr;
 };
 
 template <class Tag>
@@ -123,6 +151,7 @@ struct Kernels {
                            uint32_t* stale_lanes);
   static void cross_chained_keys(ChainCrossings& crossings);
   static FrameWindow frame_window(const int32_t* frame0, const int32_t* frame1, size_t padded_count);
+  static void decode_keyframe_keys(KeyframeKeys& keys);
 };
 
 extern template struct Kernels<ScalarTag>;

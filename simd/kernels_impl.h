@@ -17,6 +17,7 @@
 
 #include "simd/chain_crossings_impl.h"
 #include "simd/kernels.h"
+#include "simd/keyframe_keys_impl.h"
 #include "simd/polynomials.h"
 
 namespace vela::simd {
@@ -273,6 +274,13 @@ void Kernels<Tag>::cross_chained_keys(ChainCrossings& crossings) {
 }
 
 template <class Tag>
+void Kernels<Tag>::decode_keyframe_keys(KeyframeKeys& keys) {
+  using O = typename OpsFor<Tag>::type;
+  assert(keys.count <= KeyframeKeys::kLanes);
+  for (size_t i = 0; i < keys.count; i += O::double_width) impl::keyframe_lanes<O>(keys, i);
+}
+
+template <class Tag>
 FrameWindow Kernels<Tag>::frame_window(const int32_t* frame0, const int32_t* frame1, size_t padded_count) {
   using O = typename OpsFor<Tag>::type;
   typename O::I from = O::load_int(frame0), until = O::load_int(frame1);
@@ -293,8 +301,9 @@ const KernelTable& Kernels<Tag>::table() {
         &sample<Variant::onlerp, aos>, &sample<Variant::expmap_poly, aos>,            \
         &sample<Variant::expmap_sincos, aos>, &sample<Variant::nlerp, aos>            \
   }
-  static constexpr KernelTable kTable{O::width,    VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true),
-                                      &find_stale, &cross_chained_keys,     &frame_window};
+  static constexpr KernelTable kTable{
+      O::width,      VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true), &find_stale, &cross_chained_keys,
+      &frame_window, &decode_keyframe_keys};
 #undef VELA_KERNELS_ROW
   return kTable;
 }

@@ -40,6 +40,11 @@ struct ScalarOps {
   static D splat_double(double v) { return v; }
   static D sqrt_double(D x) { return std::sqrt(x); }
   static D select_positive(D x, D if_positive, D otherwise) { return x > 0.0 ? if_positive : otherwise; }
+  static D quotient(D x, D y, D /*inverse*/) { return x / y; }
+  static D select_less_double(D x, D y, D if_less, D otherwise) { return x < y ? if_less : otherwise; }
+  static D select_equal_double(D x, double value, D if_equal, D otherwise) {
+    return x == value ? if_equal : otherwise;
+  }
   static void store_as_float(float* p, D v) { *p = float(v); }
   static F fma(F a, F b, F c) { return a * b + c; }
   static F sqrt(F x) { return std::sqrt(x); }

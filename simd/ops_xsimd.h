@@ -84,7 +84,7 @@ struct XsimdOps {
   }
   static F splat(float v) { return F(v); }
 
-  // Doubles, for the chained key crossings (chain_crossings_impl.h): only the IEEE
+  // Doubles, for the batched key decoders (chain_crossings_impl.h, keyframe_keys_impl.h): only the IEEE
   // operations + − × ÷ √, never fused (-ffp-contract=off), so each lane rounds as
   // scalar double code does.
   using D = xsimd::batch<double, A>;
@@ -95,6 +95,32 @@ struct XsimdOps {
   static D sqrt_double(const D& x) { return xsimd::sqrt(x); }
   static D select_positive(const D& x, const D& if_positive, const D& otherwise) {
     return xsimd::select(x > D(0.0), if_positive, otherwise);
+  }
+  // x / y correctly rounded, `inverse` = 1 / y rounded to nearest. With FMA, by
+  // Markstein's step: q = x·inverse is within an ulp, the residual x − q·y is exact,
+  // and q + residual·inverse rounds to the quotient (two FMAs and a product have more
+  // throughput than a division; tests/test_keyframe_keys.cpp checks every quotient it
+  // is used for). Without FMA, the division.
+  static D quotient(const D& x, const D& y, [[maybe_unused]] const D& inverse) {
+#if defined(__AVX512F__)
+    if constexpr (double_width == 8) {
+      const __m512d q = _mm512_mul_pd(x, inverse);
+      return _mm512_fmadd_pd(_mm512_fnmadd_pd(q, y, x), inverse, q);
+    }
+#endif
+#if defined(__FMA__)
+    if constexpr (double_width == 4) {
+      const __m256d q = _mm256_mul_pd(x, inverse);
+      return _mm256_fmadd_pd(_mm256_fnmadd_pd(q, y, x), inverse, q);
+    }
+#endif
+    return x / y;
+  }
+  static D select_less_double(const D& x, const D& y, const D& if_less, const D& otherwise) {
+    return xsimd::select(x < y, if_less, otherwise);
+  }
+  static D select_equal_double(const D& x, double value, const D& if_equal, const D& otherwise) {
+    return xsimd::select(x == D(value), if_equal, otherwise);
   }
   // double_width floats at p (64-byte aligned + a multiple of double_width), each
   // rounded to nearest as float(double) does.

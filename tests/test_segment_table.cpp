@@ -152,6 +152,9 @@ TEST(SegmentTable, ContextsPlayTheSameBitsWithEveryCodecVariantAndIsa) {
                               {default_variant(Codec::velocity_chained)}, "synthetic chained, 480 samples");
   expect_same_bits_from_table(testing::compressed_synthetic(Codec::velocity_chained, 70),
                               {default_variant(Codec::velocity_chained)}, "synthetic chained, 70 joints");
+  // More keyframe tracks than a batch of lanes (runtime/keyframe_keys.h) decodes.
+  expect_same_bits_from_table(testing::compressed_synthetic(Codec::keyframe, 70),
+                              {default_variant(Codec::keyframe)}, "synthetic keyframe, 70 joints");
 }
 
 TEST(SegmentTable, ContextsPlayTheSameBitsOnRealClips) {
@@ -159,7 +162,7 @@ TEST(SegmentTable, ContextsPlayTheSameBitsOnRealClips) {
   for (const char* name : {"13_07", "09_02_with_rising_scale"}) {
     const std::string path = testing::data_dir() + "/acl/" + name + ".acl.sjson";
     const RawClip raw = read_clip(path);
-    for (const Codec codec : {Codec::velocity_chained, Codec::velocity}) {
+    for (const Codec codec : {Codec::velocity_chained, Codec::velocity, Codec::keyframe}) {
       CompressSettings settings;
       settings.codec = codec;
       settings.variant = default_variant(codec);

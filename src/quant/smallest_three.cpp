@@ -13,7 +13,7 @@
 namespace vela::quant {
 namespace {
 
-constexpr double kComponentLimit = 0.70710678118654752440;  // 1/√2
+constexpr double kComponentLimit = kSmallestThreeLimit;
 
 int largest_component(Quatd q) {
   int largest = 0;

@@ -10,6 +10,7 @@
 
 #include "runtime/chain_crossings.h"
 #include "runtime/context_state.h"
+#include "runtime/keyframe_keys.h"
 #include "runtime/lane_writers.h"
 #include "runtime/segment_fetch.h"
 #include "runtime/segment_table_rows.h"
@@ -61,7 +62,7 @@ void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame
     for (size_t k = 0; k < found; ++k)
       if (s.stale_lanes[k] < s.joints) load(s.stale_lanes[k]);
   } catch (...) {
-    if (s.crossings) s.crossings->abandon();  // (what was queued stays stale, its cursors hold their keys)
+    s.abandon_queued();  // (what was queued stays stale, its cursors hold their keys)
     throw;
   }
   finish();
@@ -250,6 +251,9 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
+  size_t keyframe_tracks = 0;
+  for (const codec::TrackView& view : s.views.rotation) keyframe_tracks += keyframe_animated(view) ? 1 : 0;
+  s.keyframe_keys = std::make_unique<KeyframeKeyBatch>(keyframe_tracks);
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
 }
@@ -270,8 +274,13 @@ using namespace runtime;
 Context::State::State() = default;
 Context::State::~State() = default;
 
-void Context::State::invalidate() {
+void Context::State::abandon_queued() {
   if (crossings) crossings->abandon();
+  if (keyframe_keys) keyframe_keys->abandon();
+}
+
+void Context::State::invalidate() {
+  abandon_queued();
   // frame0 = 1 > frame1 = 0 is stale for every frame; padding lanes never are.
   for (int32_t* f0 : {rotation.frame0, translation.frame0, scale.frame0}) {
     fill(f0, joints, 1);
@@ -314,10 +323,15 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
   if (table) return prepare_from_table(lookup_frame);
   const int32_t frame = int32_t(lookup_frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
-  const auto flush_crossings = [&] { crossings->flush(*kernels, rotation); };
+  const auto flush_queued = [&] {
+    keyframe_keys->flush(*kernels, rotation);
+    crossings->flush(*kernels, rotation);
+  };
   const auto refresh_rotation = [&](size_t j) {
     RotationCache& cache = rotation_caches[j];
     const codec::TrackView& view = views.rotation[j];
+    if (keyframe_animated(view))
+      return keyframe_keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
     if (chained_animated(view)) {
       std::optional<codec::RotationChainCursor>& slot = *cache.chain;
       const uint32_t key =
@@ -331,7 +345,7 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
   };
   const auto nothing = [] {};
   refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, refresh_rotation,
-                  flush_crossings);
+                  flush_queued);
   refresh_channel(
       *this, fresh_translation, translation.frame0, translation.frame1, frame,
       [&](size_t j) {

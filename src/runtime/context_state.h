@@ -20,6 +20,7 @@ namespace vela {
 
 namespace runtime {
 class ChainCrossingBatch;
+class KeyframeKeyBatch;
 
 // 64-byte aligned bytes, freed with the matching aligned delete.
 struct AlignedDelete {
@@ -96,7 +97,8 @@ struct Context::State {
   std::vector<float*> rotation_slots, translation_slots, scale_slots;
   std::vector<uint32_t> stale_lanes;  // scratch of find_stale
   uint64_t table_steps = 0;  // channel refreshes from the table's frame steps, unsearched (for tests)
-  std::unique_ptr<runtime::ChainCrossingBatch> crossings;  // the chained tracks' queued steps
+  std::unique_ptr<runtime::ChainCrossingBatch> crossings;    // the chained tracks' queued steps
+  std::unique_ptr<runtime::KeyframeKeyBatch> keyframe_keys;  // the keyframe tracks' queued keys
 
   // Sets args.frame/frac for `time` and refreshes every stale lane: inline up to the
   // check that none is (most poses), so that the kernel's inputs are ready soon.
@@ -115,6 +117,8 @@ struct Context::State {
   void prepare_from_table(uint32_t frame);
   // Marks every joint stale.
   void invalidate();
+  // Forgets the key crossings and keys queued by a refresh that failed.
+  void abandon_queued();
 
   State();
   ~State();

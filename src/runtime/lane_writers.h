@@ -5,7 +5,9 @@
 // (Inline: every key crossing writes.)
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <cstdint>
 
 #include "codec/chain_cursors.h"
 #include "codec/chain_math.h"
@@ -28,6 +30,19 @@ inline void write_velocity(RotationStore& r, size_t j, const Quatd& q, const Vec
   r.rate[j] = float(speed * 0.5);
 }
 
+// A keyframe lane's rate, float(1.0 / (frame1 − frame0)), 0 unless frame1 > frame0:
+// from a table for segments shorter than 256 frames (the same values, computed by
+// the compiler: a refresh does no division for it).
+inline float keyframe_rate(uint32_t frame0, uint32_t frame1) {
+  static constexpr std::array<float, 256> kRates = [] {
+    std::array<float, 256> rates{};
+    for (size_t n = 1; n < rates.size(); ++n) rates[n] = float(1.0 / double(n));
+    return rates;
+  }();
+  const uint32_t frames = frame1 > frame0 ? frame1 - frame0 : 0;
+  return frames < kRates.size() ? kRates[frames] : float(1.0 / frames);
+}
+
 // A rotation segment of `codec` into lane j: velocity codecs a = q, b = q ⊗ (axis, 0),
 // c = axis, rate = speed/2; expmap c = v0, d = delta; keyframe a = q, b = q1,
 // rate = 1/(frame1 − frame0). Always frame0 and frame1.
@@ -48,8 +63,7 @@ inline void write_rotation(RotationStore& r, Codec codec, size_t j, const Rotati
       r.a[c][j] = float(q[c]);
       r.b[c][j] = float(q1[c]);
     }
-    r.rate[j] =
-        seg.frame1 == kForever || seg.frame1 <= seg.frame0 ? 0.0f : float(1.0 / (seg.frame1 - seg.frame0));
+    r.rate[j] = seg.frame1 == kForever ? 0.0f : keyframe_rate(seg.frame0, seg.frame1);
     return;
   }
   write_velocity(r, j, q, seg.axis, seg.speed);

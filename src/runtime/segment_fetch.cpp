@@ -14,14 +14,6 @@ namespace {
 RotationSegment constant_rotation(const Quatd& q) { return codec::constant_rotation_segment(q); }
 VectorSegment constant_vector(const Vec3d& v) { return codec::constant_vector_segment(v); }
 
-// The same, after the cached segment (none if it is blank or constant).
-template <class Segment>
-uint32_t key_of(const codec::TrackView& view, uint32_t frame, const Segment& cached) {
-  const bool animated = cached.frame1 != kForever && cached.frame1 > cached.frame0 &&
-                        size_t(cached.key) + 1 < view.frames.size();
-  return key_holding(view, frame, animated ? std::optional<uint32_t>(cached.key) : std::nullopt);
-}
-
 RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationCache& cache) {
   switch (view.codec) {
     case Codec::velocity:
@@ -44,7 +36,7 @@ RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationC
 // it throws, the cache holds a blank segment (which no key is resumed from).
 void animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCache& cache) {
   RotationSegment& s = cache.segment;
-  const uint32_t key = key_of(view, frame, s);
+  const uint32_t key = key_after(view, frame, s);
   try {
     ::new (static_cast<void*>(&s)) RotationSegment(decode_key(view, key, cache));
   } catch (...) {
@@ -62,7 +54,7 @@ void animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCac
 // from the anchor).
 VectorSegment chained_vector(const codec::TrackView& view, uint32_t frame, VectorCache& cache) {
   std::optional<codec::VectorChainCursor> from_anchor;
-  return codec::chained_vector_segment(view, key_of(view, frame, cache.segment),
+  return codec::chained_vector_segment(view, key_after(view, frame, cache.segment),
                                        cache.chain ? *cache.chain : from_anchor);
 }
 

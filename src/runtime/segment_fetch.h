@@ -55,6 +55,12 @@ inline bool chained_animated(const codec::TrackView& view) {
   return view.codec == Codec::velocity_chained && view.header.kind == TrackKind::animated;
 }
 
+// An animated keyframe track, whose keys the runtime decodes in batches
+// (runtime/keyframe_keys.h).
+inline bool keyframe_animated(const codec::TrackView& view) {
+  return view.codec == Codec::keyframe && view.header.kind == TrackKind::animated;
+}
+
 // The key of the animated segment holding `frame`, `last` the key fetched before (if
 // any). Playing forward, a crossing lands in the segment after it: no search.
 // (Inline: every key crossing asks.)
@@ -62,6 +68,14 @@ inline uint32_t key_holding(const codec::TrackView& view, uint32_t frame, std::o
   const bool in_next = last && frame >= view.frames[*last + 1] && size_t(*last) + 2 < view.frames.size() &&
                        frame < view.frames[*last + 2];
   return in_next ? *last + 1 : codec::segment_key(view.frames, frame);
+}
+
+// The same, after the segment a track's cache holds (none if it is blank or constant).
+template <class Segment>
+inline uint32_t key_after(const codec::TrackView& view, uint32_t frame, const Segment& cached) {
+  const bool animated = cached.frame1 != kForever && cached.frame1 > cached.frame0 &&
+                        size_t(cached.key) + 1 < view.frames.size();
+  return key_holding(view, frame, animated ? std::optional<uint32_t>(cached.key) : std::nullopt);
 }
 
 // The same on a clip, validating the track on every call (the reference sampler).
