@@ -96,32 +96,81 @@ struct ChainCrossings {
 };
 using ChainCrossFn = void (*)(ChainCrossings& crossings);
 
-// Keyframe keys, batched: lane l decodes one track's segment of the keyframe codec,
-// its two smallest-three quaternions, in double, as quant::decode_smallest_three and
-// align_to do, bit for bit: each operation in the same order, and each division of a
-// field by its half range correctly rounded (a division, or on FMA ISAs a product by
-// the rounded inverse corrected by Markstein's residual step: every field of every
-// width is checked in tests/test_keyframe_keys.cpp). A random seek decodes every
-// animated track: the divisions and square roots of many keys then share each
+// Key segments of the velocity, expmap and keyframe codecs, batched: lane l decodes
+// one track's segment at its key from the key's fields, in double, as the codec's
+// scalar decoder (src/codec/*_codec.cpp, src/quant/*.cpp) and the runtime's scalar
+// write (runtime/lane_writers.h) compute it, bit for bit: each operation in the same
+// order, and each division of a field's code by its width's scale correctly rounded
+// (a division, or on FMA ISAs a product by the rounded inverse corrected by
+// Markstein's residual step: checked for every code of every width up to 24 bits in
+// tests/test_key_lanes.cpp; wider fields are not batched). A random seek decodes
+// every animated track: the divisions and square roots of many keys then share each
 // instruction, and no lane waits on a branch. Structure of arrays, 64-byte aligned;
-// the kernel computes lanes [0, count) rounded up to the ISA's double width (lanes
-// past `count` are computed too, whatever they hold, and ignored). Left
-// uninitialized: callers fill what they use.
+// a kernel computes lanes [0, count) rounded up to the ISA's double width (lanes past
+// `count` are computed too, whatever they hold, and ignored). Left uninitialized:
+// callers fill what they use. A field's code is given as a double, with its scale (a
+// snorm's half range 2^(bits-1) - 1, a unorm's 2^bits - 1) and the scale's inverse
+// rounded to nearest.
+inline constexpr size_t kKeyLanes = 16;
+
+// Smallest three: the three kept fields' codes and the dropped component's index (0-3).
+struct SmallestThreeLanes {
+  alignas(64) double kept[3][kKeyLanes];
+  alignas(64) double dropped[kKeyLanes];
+  alignas(64) double half[kKeyLanes];
+  alignas(64) double inverse_half[kKeyLanes];
+};
+
+// The keyframe codec: the segment's first key [0] and its last [1]. Out, as
+// RotationStreams holds them: a = q0, b = q1 aligned with q0.
 struct KeyframeKeys {
-  static constexpr size_t kLanes = 16;
+  static constexpr size_t kLanes = kKeyLanes;
   size_t count;
-  // In, for the segment's first key [0] and its last [1]: the three kept fields'
-  // codes and the dropped component's index (0-3), as doubles; the track's snorm
-  // half range (2^(bits-1) - 1) and its inverse, rounded to nearest.
-  alignas(64) double kept[2][3][kLanes];
-  alignas(64) double dropped[2][kLanes];
-  alignas(64) double half[kLanes];
-  alignas(64) double inverse_half[kLanes];
-  // Out, as RotationStreams holds them: a = q0, b = q1 aligned with q0.
+  SmallestThreeLanes pose[2];
   alignas(64) float a[4][kLanes];
   alignas(64) float b[4][kLanes];
 };
+
+// The velocity codec: the key's pose; its axis, octahedral (codes u, v, snorm); its
+// angle (a unorm code in [0, extent]; extent 0: angle 0); the segment's length in
+// frames (codec::segment_frames). Out: a = q, b = q ⊗ (axis, 0), c = axis,
+// rate = speed / 2.
+struct VelocityKeys {
+  static constexpr size_t kLanes = kKeyLanes;
+  size_t count;
+  SmallestThreeLanes pose;
+  alignas(64) double axis[2][kLanes];
+  alignas(64) double axis_half[kLanes];
+  alignas(64) double axis_inverse_half[kLanes];
+  alignas(64) double angle[kLanes];
+  alignas(64) double angle_scale[kLanes];
+  alignas(64) double angle_inverse_scale[kLanes];
+  alignas(64) double angle_extent[kLanes];
+  alignas(64) double frames[kLanes];
+  alignas(64) float a[4][kLanes];
+  alignas(64) float b[4][kLanes];
+  alignas(64) float c[3][kLanes];
+  alignas(64) float rate[kLanes];
+};
+
+// The expmap codec: the rotation vectors of the segment's first key [0] and its
+// last [1], each component a unorm code in its range [min, min + extent] (extent 0:
+// min), and 1 / (frame1 - frame0). Out: c = v0, d = delta per frame.
+struct ExpmapKeys {
+  static constexpr size_t kLanes = kKeyLanes;
+  size_t count;
+  alignas(64) double code[2][3][kLanes];
+  alignas(64) double scale[3][kLanes];
+  alignas(64) double inverse_scale[3][kLanes];
+  alignas(64) double min[3][kLanes];
+  alignas(64) double extent[3][kLanes];
+  alignas(64) double inverse_frames[kLanes];
+  alignas(64) float c[3][kLanes];
+  alignas(64) float d[3][kLanes];
+};
 using KeyframeKeysFn = void (*)(KeyframeKeys& keys);
+using VelocityKeysFn = void (*)(VelocityKeys& keys);
+using ExpmapKeysFn = void (*)(ExpmapKeys& keys);
 
 // The frames [from, until) inside every lane's [frame0, frame1): the largest frame0
 // and the smallest frame1 of `padded_count` lanes (a multiple of kBlock).
@@ -138,6 +187,8 @@ struct KernelTable {
   ChainCrossFn cross_chained_keys = nullptr;
   FrameWindowFn frame_window = nullptr;
   KeyframeKeysFn decode_keyframe_keys = nullptr;
+  VelocityKeysFn decode_velocity_keys = nullptr;
+  ExpmapKeysFn decode_expmap_keys = nullptr;
 };
 
 template <class Tag>
@@ -152,6 +203,8 @@ struct Kernels {
   static void cross_chained_keys(ChainCrossings& crossings);
   static FrameWindow frame_window(const int32_t* frame0, const int32_t* frame1, size_t padded_count);
   static void decode_keyframe_keys(KeyframeKeys& keys);
+  static void decode_velocity_keys(VelocityKeys& keys);
+  static void decode_expmap_keys(ExpmapKeys& keys);
 };
 
 extern template struct Kernels<ScalarTag>;

@@ -17,7 +17,7 @@
 
 #include "simd/chain_crossings_impl.h"
 #include "simd/kernels.h"
-#include "simd/keyframe_keys_impl.h"
+#include "simd/key_lanes_impl.h"
 #include "simd/polynomials.h"
 
 namespace vela::simd {
@@ -276,8 +276,22 @@ void Kernels<Tag>::cross_chained_keys(ChainCrossings& crossings) {
 template <class Tag>
 void Kernels<Tag>::decode_keyframe_keys(KeyframeKeys& keys) {
   using O = typename OpsFor<Tag>::type;
-  assert(keys.count <= KeyframeKeys::kLanes);
+  assert(keys.count <= kKeyLanes);
   for (size_t i = 0; i < keys.count; i += O::double_width) impl::keyframe_lanes<O>(keys, i);
+}
+
+template <class Tag>
+void Kernels<Tag>::decode_velocity_keys(VelocityKeys& keys) {
+  using O = typename OpsFor<Tag>::type;
+  assert(keys.count <= kKeyLanes);
+  for (size_t i = 0; i < keys.count; i += O::double_width) impl::velocity_lanes<O>(keys, i);
+}
+
+template <class Tag>
+void Kernels<Tag>::decode_expmap_keys(ExpmapKeys& keys) {
+  using O = typename OpsFor<Tag>::type;
+  assert(keys.count <= kKeyLanes);
+  for (size_t i = 0; i < keys.count; i += O::double_width) impl::expmap_lanes<O>(keys, i);
 }
 
 template <class Tag>
@@ -302,8 +316,8 @@ const KernelTable& Kernels<Tag>::table() {
         &sample<Variant::expmap_sincos, aos>, &sample<Variant::nlerp, aos>            \
   }
   static constexpr KernelTable kTable{
-      O::width,      VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true), &find_stale, &cross_chained_keys,
-      &frame_window, &decode_keyframe_keys};
+      O::width,      VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true), &find_stale,        &cross_chained_keys,
+      &frame_window, &decode_keyframe_keys,   &decode_velocity_keys,  &decode_expmap_keys};
 #undef VELA_KERNELS_ROW
   return kTable;
 }

@@ -39,6 +39,7 @@ struct ScalarOps {
   static void store_double(double* p, D v) { *p = v; }
   static D splat_double(double v) { return v; }
   static D sqrt_double(D x) { return std::sqrt(x); }
+  static D abs_double(D x) { return std::fabs(x); }
   static D select_positive(D x, D if_positive, D otherwise) { return x > 0.0 ? if_positive : otherwise; }
   static D quotient(D x, D y, D /*inverse*/) { return x / y; }
   static D select_less_double(D x, D y, D if_less, D otherwise) { return x < y ? if_less : otherwise; }

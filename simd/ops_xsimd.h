@@ -84,7 +84,7 @@ struct XsimdOps {
   }
   static F splat(float v) { return F(v); }
 
-  // Doubles, for the batched key decoders (chain_crossings_impl.h, keyframe_keys_impl.h): only the IEEE
+  // Doubles, for the batched key decoders (chain_crossings_impl.h, key_lanes_impl.h): only the IEEE
   // operations + − × ÷ √, never fused (-ffp-contract=off), so each lane rounds as
   // scalar double code does.
   using D = xsimd::batch<double, A>;
@@ -93,13 +93,14 @@ struct XsimdOps {
   static void store_double(double* p, const D& v) { v.store_aligned(p); }
   static D splat_double(double v) { return D(v); }
   static D sqrt_double(const D& x) { return xsimd::sqrt(x); }
+  static D abs_double(const D& x) { return xsimd::abs(x); }
   static D select_positive(const D& x, const D& if_positive, const D& otherwise) {
     return xsimd::select(x > D(0.0), if_positive, otherwise);
   }
   // x / y correctly rounded, `inverse` = 1 / y rounded to nearest. With FMA, by
   // Markstein's step: q = x·inverse is within an ulp, the residual x − q·y is exact,
   // and q + residual·inverse rounds to the quotient (two FMAs and a product have more
-  // throughput than a division; tests/test_keyframe_keys.cpp checks every quotient it
+  // throughput than a division; tests/test_key_lanes.cpp checks every quotient it
   // is used for). Without FMA, the division.
   static D quotient(const D& x, const D& y, [[maybe_unused]] const D& inverse) {
 #if defined(__AVX512F__)

@@ -152,7 +152,7 @@ TEST(SegmentTable, ContextsPlayTheSameBitsWithEveryCodecVariantAndIsa) {
                               {default_variant(Codec::velocity_chained)}, "synthetic chained, 480 samples");
   expect_same_bits_from_table(testing::compressed_synthetic(Codec::velocity_chained, 70),
                               {default_variant(Codec::velocity_chained)}, "synthetic chained, 70 joints");
-  // More keyframe tracks than a batch of lanes (runtime/keyframe_keys.h) decodes.
+  // More keyframe tracks than a batch of lanes (runtime/key_batch.h) decodes.
   expect_same_bits_from_table(testing::compressed_synthetic(Codec::keyframe, 70),
                               {default_variant(Codec::keyframe)}, "synthetic keyframe, 70 joints");
 }

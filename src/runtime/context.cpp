@@ -10,7 +10,7 @@
 
 #include "runtime/chain_crossings.h"
 #include "runtime/context_state.h"
-#include "runtime/keyframe_keys.h"
+#include "runtime/key_batch.h"
 #include "runtime/lane_writers.h"
 #include "runtime/segment_fetch.h"
 #include "runtime/segment_table_rows.h"
@@ -251,9 +251,9 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
-  size_t keyframe_tracks = 0;
-  for (const codec::TrackView& view : s.views.rotation) keyframe_tracks += keyframe_animated(view) ? 1 : 0;
-  s.keyframe_keys = std::make_unique<KeyframeKeyBatch>(keyframe_tracks);
+  size_t batched = 0;
+  for (const codec::TrackView& view : s.views.rotation) batched += KeyBatch::takes(view) ? 1 : 0;
+  s.keys = std::make_unique<KeyBatch>(s.clip->codec, batched);
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
 }
@@ -276,7 +276,7 @@ Context::State::~State() = default;
 
 void Context::State::abandon_queued() {
   if (crossings) crossings->abandon();
-  if (keyframe_keys) keyframe_keys->abandon();
+  if (keys) keys->abandon();
 }
 
 void Context::State::invalidate() {
@@ -324,14 +324,12 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
   const int32_t frame = int32_t(lookup_frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
   const auto flush_queued = [&] {
-    keyframe_keys->flush(*kernels, rotation);
+    keys->flush(*kernels, rotation);
     crossings->flush(*kernels, rotation);
   };
   const auto refresh_rotation = [&](size_t j) {
     RotationCache& cache = rotation_caches[j];
     const codec::TrackView& view = views.rotation[j];
-    if (keyframe_animated(view))
-      return keyframe_keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
     if (chained_animated(view)) {
       std::optional<codec::RotationChainCursor>& slot = *cache.chain;
       const uint32_t key =
@@ -340,6 +338,8 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
         write_chained_rotation(rotation, j, view, *slot);
       return;
     }
+    if (KeyBatch::takes(view))
+      return keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
     fetch_rotation(view, bind[j].rotation, lookup_frame, cache);
     write_rotation(rotation, clip->codec, j, cache.segment);
   };

@@ -20,7 +20,7 @@ namespace vela {
 
 namespace runtime {
 class ChainCrossingBatch;
-class KeyframeKeyBatch;
+class KeyBatch;
 
 // 64-byte aligned bytes, freed with the matching aligned delete.
 struct AlignedDelete {
@@ -98,7 +98,7 @@ struct Context::State {
   std::vector<uint32_t> stale_lanes;  // scratch of find_stale
   uint64_t table_steps = 0;  // channel refreshes from the table's frame steps, unsearched (for tests)
   std::unique_ptr<runtime::ChainCrossingBatch> crossings;    // the chained tracks' queued steps
-  std::unique_ptr<runtime::KeyframeKeyBatch> keyframe_keys;  // the keyframe tracks' queued keys
+  std::unique_ptr<runtime::KeyBatch> keys;  // the other codecs' queued keys
 
   // Sets args.frame/frac for `time` and refreshes every stale lane: inline up to the
   // check that none is (most poses), so that the kernel's inputs are ready soon.

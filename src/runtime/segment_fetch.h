@@ -55,12 +55,6 @@ inline bool chained_animated(const codec::TrackView& view) {
   return view.codec == Codec::velocity_chained && view.header.kind == TrackKind::animated;
 }
 
-// An animated keyframe track, whose keys the runtime decodes in batches
-// (runtime/keyframe_keys.h).
-inline bool keyframe_animated(const codec::TrackView& view) {
-  return view.codec == Codec::keyframe && view.header.kind == TrackKind::animated;
-}
-
 // The key of the animated segment holding `frame`, `last` the key fetched before (if
 // any). Playing forward, a crossing lands in the segment after it: no search.
 // (Inline: every key crossing asks.)

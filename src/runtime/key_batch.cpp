@@ -1,0 +1,202 @@
+#include "runtime/key_batch.h"
+
+#include <algorithm>
+#include <array>
+#include <limits>
+
+#include "codec/chain_math.h"
+#include "codec/codecs.h"
+#include "quant/checks.h"
+#include "runtime/lane_writers.h"
+
+namespace vela::runtime {
+namespace {
+
+constexpr int kWidestField = 24;  // the widest the kernels' tests cover exhaustively
+
+// 1 / scale rounded to nearest, for every width up to kWidestField (computed by the
+// compiler): a snorm's half range 2^(bits-1) - 1 (from 2 bits), a unorm's 2^bits - 1.
+constexpr std::array<double, kWidestField + 1> kInverseHalfRange = [] {
+  std::array<double, kWidestField + 1> inverse{};
+  for (int bits = 2; bits <= kWidestField; ++bits)
+    inverse[size_t(bits)] = 1.0 / double((uint64_t(1) << (bits - 1)) - 1);
+  return inverse;
+}();
+constexpr std::array<double, kWidestField + 1> kInverseUnormScale = [] {
+  std::array<double, kWidestField + 1> inverse{};
+  for (int bits = 1; bits <= kWidestField; ++bits)
+    inverse[size_t(bits)] = 1.0 / double((uint64_t(1) << bits) - 1);
+  return inverse;
+}();
+// 1.0 / n for segments shorter than 256 frames (the expmap codec's 1 / span).
+constexpr std::array<double, 256> kInverseFrames = [] {
+  std::array<double, 256> inverse{};
+  inverse[0] = std::numeric_limits<double>::infinity();  // 1.0 / 0.0
+  for (size_t n = 1; n < inverse.size(); ++n) inverse[n] = 1.0 / double(n);
+  return inverse;
+}();
+
+bool within(int bits, int lo, int hi) { return bits >= lo && bits <= hi; }
+
+// A smallest-three code's fields (LSB first: the dropped index, then the kept
+// components in index order) into lane l.
+void stage_smallest_three(simd::SmallestThreeLanes& lanes, size_t l, uint64_t code, int bits) {
+  const uint64_t mask = (uint64_t(1) << bits) - 1;
+  lanes.dropped[l] = double(code & 3);
+  for (int k = 0; k < 3; ++k) lanes.kept[k][l] = double(uint32_t((code >> (2 + k * bits)) & mask));
+  lanes.half[l] = quant::detail::snorm_half_range(bits);
+  lanes.inverse_half[l] = kInverseHalfRange[size_t(bits)];
+}
+
+// A unorm field's code, scale and inverse (a 0-bit field: code 0, scale 1, and its
+// range's extent is given as 0 so that it decodes to the range's min, as
+// codec::decode_field does).
+void stage_unorm(double& code, double& scale, double& inverse, uint32_t value, int bits) {
+  code = double(value);
+  scale = bits == 0 ? 1.0 : quant::detail::max_code(bits);
+  inverse = bits == 0 ? 1.0 : kInverseUnormScale[size_t(bits)];
+}
+
+uint64_t key_offset(const codec::TrackView& view, uint32_t key) {
+  return view.header.bit_offset + uint64_t(key) * view.header.key_bits;
+}
+
+// As codec::decode_keyframe_key reads the segment's two keys.
+void stage(simd::KeyframeKeys& lanes, size_t l, const KeyBatch::Pending& p) {
+  const codec::TrackView& view = *p.view;
+  const int bits = view.header.bits[0];
+  const quant::BitReader in = view.reader();
+  const uint64_t offset = key_offset(view, p.key);
+  stage_smallest_three(lanes.pose[0], l, in.read(offset, 2 + 3 * bits), bits);
+  stage_smallest_three(lanes.pose[1], l, in.read(offset + view.header.key_bits, 2 + 3 * bits), bits);
+}
+
+// As codec::decode_velocity_key reads the key: pose, axis u and v, angle.
+void stage(simd::VelocityKeys& lanes, size_t l, const KeyBatch::Pending& p) {
+  const codec::TrackView& view = *p.view;
+  const int pose_bits = view.header.bits[0], axis_bits = view.header.bits[1],
+            angle_bits = view.header.bits[2];
+  const quant::BitReader in = view.reader();
+  uint64_t offset = key_offset(view, p.key);
+  stage_smallest_three(lanes.pose, l, in.read(offset, 2 + 3 * pose_bits), pose_bits);
+  offset += 2 + 3 * pose_bits;
+  for (int k = 0; k < 2; ++k) lanes.axis[k][l] = double(uint32_t(in.read(offset + k * axis_bits, axis_bits)));
+  lanes.axis_half[l] = quant::detail::snorm_half_range(axis_bits);
+  lanes.axis_inverse_half[l] = kInverseHalfRange[size_t(axis_bits)];
+  stage_unorm(lanes.angle[l], lanes.angle_scale[l], lanes.angle_inverse_scale[l],
+              uint32_t(in.read(offset + 2 * axis_bits, angle_bits)), angle_bits);
+  lanes.angle_extent[l] = angle_bits == 0 ? 0.0 : double(view.params[0]);
+  lanes.frames[l] = codec::segment_frames(view.frames[p.key], view.frames[p.key + 1]);
+}
+
+// As codec::expmap_key reads the segment's two rotation vectors.
+void stage(simd::ExpmapKeys& lanes, size_t l, const KeyBatch::Pending& p) {
+  const codec::TrackView& view = *p.view;
+  const quant::BitReader in = view.reader();
+  for (int which = 0; which < 2; ++which) {
+    uint64_t offset = key_offset(view, p.key + which);
+    for (int c = 0; c < 3; ++c) {
+      const int bits = view.header.bits[c];
+      stage_unorm(lanes.code[which][c][l], lanes.scale[c][l], lanes.inverse_scale[c][l],
+                  uint32_t(in.read(offset, bits)), bits);
+      offset += uint64_t(bits);
+    }
+  }
+  for (int c = 0; c < 3; ++c) {
+    lanes.min[c][l] = double(view.params[c]);
+    lanes.extent[c][l] = view.header.bits[c] == 0 ? 0.0 : double(view.params[3 + c]);
+  }
+  const uint32_t span = view.frames[p.key + 1] - view.frames[p.key];  // (as expmap_key: a uint32 difference)
+  lanes.inverse_frames[l] = span < kInverseFrames.size() ? kInverseFrames[span] : 1.0 / double(span);
+}
+
+// Lane l's constants into joint j's lane of `out`, as write_rotation writes them.
+void write(const simd::KeyframeKeys& lanes, size_t l, const KeyBatch::Pending& p, RotationStore& out) {
+  for (int c = 0; c < 4; ++c) {
+    out.a[c][p.joint] = lanes.a[c][l];
+    out.b[c][p.joint] = lanes.b[c][l];
+  }
+  // (A validated clip's frames are below 2^24: frame1 is never kForever here.)
+  out.rate[p.joint] = keyframe_rate(p.view->frames[p.key], p.view->frames[p.key + 1]);
+}
+
+void write(const simd::VelocityKeys& lanes, size_t l, const KeyBatch::Pending& p, RotationStore& out) {
+  for (int c = 0; c < 4; ++c) {
+    out.a[c][p.joint] = lanes.a[c][l];
+    out.b[c][p.joint] = lanes.b[c][l];
+  }
+  for (int c = 0; c < 3; ++c) out.c[c][p.joint] = lanes.c[c][l];
+  out.rate[p.joint] = lanes.rate[l];
+}
+
+void write(const simd::ExpmapKeys& lanes, size_t l, const KeyBatch::Pending& p, RotationStore& out) {
+  for (int c = 0; c < 3; ++c) {
+    out.c[c][p.joint] = lanes.c[c][l];
+    out.d[c][p.joint] = lanes.d[c][l];
+  }
+}
+
+}  // namespace
+
+bool KeyBatch::takes(const codec::TrackView& view) {
+  if (view.header.kind != TrackKind::animated) return false;
+  const int b0 = view.header.bits[0], b1 = view.header.bits[1], b2 = view.header.bits[2];
+  switch (view.codec) {
+    case Codec::keyframe:
+      return within(b0, 2, 20);
+    case Codec::velocity:
+      return within(b0, 2, 20) && within(b1, 4, kWidestField) && within(b2, 0, kWidestField) &&
+             !view.params.empty();
+    case Codec::expmap:
+      return within(b0, 0, kWidestField) && within(b1, 0, kWidestField) && within(b2, 0, kWidestField) &&
+             view.params.size() >= 6;
+    case Codec::velocity_chained:
+      return false;
+  }
+  return false;
+}
+
+template <class Lanes>
+void KeyBatch::flush_as(void (*decode)(Lanes&), RotationStore& out) {
+  // One per thread and codec, hot in cache whichever Context runs (lanes past
+  // `count` hold what an earlier batch left, or zeros: computed and ignored).
+  static thread_local Lanes lanes{};
+  try {
+    for (size_t begin = 0; begin < pending_.size(); begin += simd::kKeyLanes) {
+      lanes.count = std::min(simd::kKeyLanes, pending_.size() - begin);
+      for (size_t l = 0; l < lanes.count; ++l) stage(lanes, l, pending_[begin + l]);
+      decode(lanes);
+      for (size_t l = 0; l < lanes.count; ++l) {
+        const Pending& p = pending_[begin + l];
+        write(lanes, l, p, out);
+        const uint32_t frame0 = p.view->frames[p.key], frame1 = p.view->frames[p.key + 1];
+        out.frame0[p.joint] = stream_frame(frame0);
+        out.frame1[p.joint] = stream_frame(frame1);
+        p.segment->key = p.key;
+        p.segment->frame0 = frame0;
+        p.segment->frame1 = frame1;
+      }
+    }
+  } catch (...) {
+    abandon();
+    throw;
+  }
+  pending_.clear();
+}
+
+void KeyBatch::flush(const simd::KernelTable& kernels, RotationStore& out) {
+  if (pending_.empty()) return;
+  switch (codec_) {
+    case Codec::keyframe:
+      return flush_as(kernels.decode_keyframe_keys, out);
+    case Codec::velocity:
+      return flush_as(kernels.decode_velocity_keys, out);
+    case Codec::expmap:
+      return flush_as(kernels.decode_expmap_keys, out);
+    case Codec::velocity_chained:
+      break;
+  }
+  abandon();  // (takes() takes no track of it)
+}
+
+}  // namespace vela::runtime

@@ -1,0 +1,58 @@
+// Internal: the animated rotation tracks of the velocity, expmap and keyframe codecs
+// that a refresh finds stale, gathered and decoded together in the ISA's double
+// lanes (simd::VelocityKeys, ExpmapKeys, KeyframeKeys: simd/key_lanes_impl.h). Each
+// track's search and bit reads stay scalar (every track has its own key frames and
+// widths); the arithmetic of its key, chains of divisions and square roots, runs
+// several tracks at a time. A random seek refreshes every animated track at once:
+// their chains then share instructions instead of following each other.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "codec/track_view.h"
+#include "runtime/context_state.h"
+#include "simd/kernels.h"
+#include "vela/segment.h"
+
+namespace vela::runtime {
+
+// A Context's (kept: its queue is sized once, for all the tracks it takes).
+class KeyBatch {
+ public:
+  KeyBatch(Codec codec, size_t tracks) : codec_(codec) { pending_.reserve(tracks); }
+
+  // Whether `view` is a track this batch decodes: animated, of the velocity, expmap
+  // or keyframe codec, each field of a width its decoder accepts and the kernels'
+  // tests cover (up to 24 bits; any other track is decoded by codec::decode_*_key,
+  // which reports a width it does not accept).
+  static bool takes(const codec::TrackView& view);
+  // Queues `joint`'s track `view` (which it takes) for its segment at `key` (which
+  // starts one); `segment` is where its cache keeps it.
+  void add(const codec::TrackView& view, uint32_t key, size_t joint, RotationSegment& segment) {
+    pending_.push_back({&view, key, joint, &segment});
+  }
+  // Decodes every queued segment, writes its lane of `out` (constants and frames) and
+  // its cache's key and frames (all a later search reads of it). If a key cannot be
+  // read (vela::Error), the rest are abandoned (their lanes stay stale) and it throws.
+  void flush(const simd::KernelTable& kernels, RotationStore& out);
+  // Forgets what is queued (after an error elsewhere: those lanes stay stale).
+  void abandon() { pending_.clear(); }
+
+  struct Pending {
+    const codec::TrackView* view;
+    uint32_t key;
+    size_t joint;
+    RotationSegment* segment;
+  };
+
+ private:
+  template <class Lanes>
+  void flush_as(void (*decode)(Lanes&), RotationStore& out);
+
+  Codec codec_;
+  std::vector<Pending> pending_;
+};
+
+}  // namespace vela::runtime

@@ -1,0 +1,250 @@
+// The batched key decoders (runtime::KeyBatch and the kernels of simd::VelocityKeys,
+// ExpmapKeys, KeyframeKeys) of every supported ISA against the scalar decoders, bit
+// for bit: tracks of every field width they take, every code of every field up to
+// 10 bits (samples and the edges above), segments shorter and longer than the
+// tables of inverses; and the exact-quotient step the FMA ISAs use, for every code
+// of every width up to 24 bits.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "codec/codecs.h"
+#include "codec/track_view.h"
+#include "runtime/context_state.h"
+#include "runtime/key_batch.h"
+#include "runtime/lane_writers.h"
+#include "simd/dispatch.h"
+#include "vela/quantize.h"
+#include "vela/runtime.h"
+
+namespace vela {
+namespace {
+
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
+
+// One animated track built in memory: random codes, except that the field being
+// swept takes every code of its width in turn (or, above 10 bits, samples and the
+// edges), one field after the other.
+struct Track {
+  Codec codec;
+  TrackHeader header;
+  std::vector<uint8_t> payload;
+  std::vector<float> params;
+  std::vector<uint32_t> frames;
+
+  codec::TrackView view() const {
+    codec::TrackView v;
+    v.header = header;
+    v.frames = frames;
+    v.params = params;
+    v.payload = payload;
+    v.num_samples = frames.back() + 1;
+    v.codec = codec;
+    return v;
+  }
+};
+
+// The key's fields: {width, value} in layout order.
+std::vector<std::pair<int, uint64_t>> key_fields(Codec codec, const uint8_t (&bits)[3],
+                                                 const std::vector<uint64_t>& values) {
+  switch (codec) {
+    case Codec::keyframe:
+      return {{2, values[0]}, {bits[0], values[1]}, {bits[0], values[2]}, {bits[0], values[3]}};
+    case Codec::velocity:
+      return {{2, values[0]},       {bits[0], values[1]}, {bits[0], values[2]}, {bits[0], values[3]},
+              {bits[1], values[4]}, {bits[1], values[5]}, {bits[2], values[6]}};
+    default:
+      return {{bits[0], values[0]}, {bits[1], values[1]}, {bits[2], values[2]}};
+  }
+}
+
+Track random_track(Codec codec, const uint8_t (&bits)[3], std::mt19937& rng) {
+  Track t;
+  t.codec = codec;
+  const std::vector<std::pair<int, uint64_t>> layout = key_fields(codec, bits, std::vector<uint64_t>(7, 0));
+  int key_bits = 0, widest = 0;
+  for (const auto& [width, value] : layout) key_bits += width, widest = std::max(widest, width);
+  const size_t fields = layout.size();
+  const size_t per_field = widest <= 10 ? size_t(1) << widest : 600;
+  const size_t keys = fields * per_field + 1;
+  quant::BitWriter out;
+  for (size_t k = 0; k < keys; ++k) {
+    std::vector<uint64_t> values;
+    for (size_t f = 0; f < fields; ++f) {
+      const int width = layout[f].first;
+      const uint64_t mask = width == 0 ? 0 : (uint64_t(1) << width) - 1;
+      uint64_t v = rng() & mask;
+      if (f == k % fields) {  // the swept field: every code, or samples with the edges
+        const uint64_t i = k / fields;
+        const uint64_t half = width < 2 ? 0 : (uint64_t(1) << (width - 1)) - 1;
+        const uint64_t edges[] = {0, 1, half, half + 1, mask - 1, mask};
+        v = widest <= 10 ? i & mask : (i < 6 ? edges[i] & mask : v);
+      }
+      values.push_back(v);
+    }
+    for (const auto& [width, value] : key_fields(codec, bits, values)) out.write(value, width);
+  }
+  t.payload = out.bytes();
+  t.payload.resize(t.payload.size() + 8);  // (as a clip's payload: other tracks follow)
+  uint32_t frame = 0;
+  for (size_t k = 0; k < keys; ++k, frame += 1 + uint32_t(rng() % (k % 7 == 0 ? 400 : 6)))
+    t.frames.push_back(frame);
+  std::uniform_real_distribution<float> any(-3.0f, 3.0f), extent(0.0f, 4.0f);
+  if (codec == Codec::velocity) t.params = {rng() % 5 == 0 ? 0.0f : extent(rng)};
+  if (codec == Codec::expmap)
+    t.params = {any(rng), any(rng), any(rng), extent(rng), rng() % 4 == 0 ? 0.0f : extent(rng), extent(rng)};
+  TrackHeader& h = t.header;
+  h.kind = TrackKind::animated;
+  for (int i = 0; i < 3; ++i) h.bits[i] = codec == Codec::keyframe && i > 0 ? 0 : bits[i];
+  h.key_bits = uint16_t(key_bits);
+  h.num_keys = uint32_t(keys);
+  h.num_params = uint32_t(t.params.size());
+  return t;
+}
+
+// A RotationStore over `lanes` lanes of each stream.
+struct Streams {
+  explicit Streams(size_t lanes)
+      : floats(17, std::vector<float>(lanes, 0.0f)), ints(2, std::vector<int32_t>(lanes, 0)) {
+    size_t next = 0;
+    for (float*& p : store.a) p = floats[next++].data();
+    for (float*& p : store.b) p = floats[next++].data();
+    for (float*& p : store.c) p = floats[next++].data();
+    for (float*& p : store.d) p = floats[next++].data();
+    store.rate = floats[next++].data();
+    store.frame0 = ints[0].data();
+    store.frame1 = ints[1].data();
+  }
+  std::vector<std::vector<float>> floats;
+  std::vector<std::vector<int32_t>> ints;
+  runtime::RotationStore store{};
+};
+
+RotationSegment scalar_segment(const codec::TrackView& view, uint32_t key) {
+  switch (view.codec) {
+    case Codec::keyframe:
+      return codec::decode_keyframe_key(view, key);
+    case Codec::velocity:
+      return codec::decode_velocity_key(view, key);
+    default:
+      return codec::decode_expmap_key_vectors(view, key);
+  }
+}
+
+// Lanes of `track` that differ between the scalar decode + write and the batch.
+size_t mismatches_of(const simd::KernelTable& kernels, const Track& track, const std::string& what) {
+  const codec::TrackView view = track.view();
+  EXPECT_TRUE(runtime::KeyBatch::takes(view)) << what;
+  const size_t segments = track.frames.size() - 1;
+  Streams want(segments), got(segments);
+  std::vector<RotationSegment> caches(segments);
+  runtime::KeyBatch batch(track.codec, segments);
+  for (uint32_t k = 0; k < segments; ++k) {
+    runtime::write_rotation(want.store, track.codec, k, scalar_segment(view, k));
+    batch.add(view, k, k, caches[k]);
+  }
+  batch.flush(kernels, got.store);
+  size_t mismatches = 0;
+  for (size_t k = 0; k < segments; ++k) {
+    bool same =
+        caches[k].key == k && caches[k].frame0 == track.frames[k] && caches[k].frame1 == track.frames[k + 1];
+    for (size_t s = 0; s < want.floats.size(); ++s)
+      same = same && std::memcmp(&want.floats[s][k], &got.floats[s][k], sizeof(float)) == 0;
+    for (size_t s = 0; s < want.ints.size(); ++s) same = same && want.ints[s][k] == got.ints[s][k];
+    if (!same && mismatches++ < 3) {
+      std::string w, g;
+      for (size_t s = 0; s < want.floats.size(); ++s)
+        w += " " + std::to_string(want.floats[s][k]), g += " " + std::to_string(got.floats[s][k]);
+      ADD_FAILURE() << what << ", segment " << k << ":\n  scalar" << w << "\n  batch " << g;
+    }
+  }
+  return mismatches;
+}
+
+std::vector<std::array<uint8_t, 3>> widths_of(Codec codec) {
+  std::vector<std::array<uint8_t, 3>> widths;
+  for (int w = 0; w <= 24; ++w) {
+    const uint8_t b = uint8_t(w);
+    if (codec == Codec::keyframe && w >= 2 && w <= 20) widths.push_back({b, 0, 0});
+    if (codec == Codec::velocity && w >= 2)
+      widths.push_back({uint8_t(std::min(w, 20)), uint8_t(std::max(w, 4)), b});
+    if (codec == Codec::expmap) widths.push_back({b, uint8_t(24 - w), uint8_t((w * 7) % 25)});
+  }
+  if (codec == Codec::velocity) widths.push_back({12, 16, 0});  // (no angle bits: angle 0)
+  return widths;
+}
+
+TEST(KeyLanes, EveryIsaDecodesEveryCodecsKeysAsTheScalarDecoders) {
+  int isas = 0;
+  for (const Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    ++isas;
+    const simd::KernelTable& kernels = simd::kernels_for(isa);
+    for (const Codec codec : {Codec::keyframe, Codec::velocity, Codec::expmap}) {
+      std::mt19937 rng(31 + uint32_t(codec));
+      size_t mismatches = 0, tracks = 0;
+      for (const std::array<uint8_t, 3>& w : widths_of(codec)) {
+        const uint8_t bits[3] = {w[0], w[1], w[2]};
+        const std::string what = std::string(isa_name(isa)) + " " + codec_name(codec) + " bits " +
+                                 std::to_string(w[0]) + "/" + std::to_string(w[1]) + "/" +
+                                 std::to_string(w[2]);
+        mismatches += mismatches_of(kernels, random_track(codec, bits, rng), what);
+        ++tracks;
+      }
+      EXPECT_EQ(mismatches, 0u) << isa_name(isa) << " " << codec_name(codec) << " (" << tracks << " tracks)";
+    }
+  }
+  EXPECT_GE(isas, 1);
+}
+
+// A track with a field wider than the kernels' tests cover is left to the scalar
+// decoder (and so is every velocity_chained or unanimated track).
+TEST(KeyLanes, TracksOutsideTheTestedWidthsAreNotBatched) {
+  std::mt19937 rng(5);
+  const uint8_t wide_axis[3] = {12, 25, 10}, wide_field[3] = {8, 8, 25}, widest_pose[3] = {21, 0, 0};
+  EXPECT_FALSE(runtime::KeyBatch::takes(random_track(Codec::velocity, wide_axis, rng).view()));
+  EXPECT_FALSE(runtime::KeyBatch::takes(random_track(Codec::expmap, wide_field, rng).view()));
+  Track keyframe = random_track(Codec::keyframe, {20, 0, 0}, rng);
+  EXPECT_TRUE(runtime::KeyBatch::takes(keyframe.view()));
+  keyframe.header.bits[0] = widest_pose[0];
+  EXPECT_FALSE(runtime::KeyBatch::takes(keyframe.view()));
+  keyframe.header.bits[0] = 20;
+  keyframe.header.kind = TrackKind::constant;
+  EXPECT_FALSE(runtime::KeyBatch::takes(keyframe.view()));
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// The FMA ISAs divide a field's code by its scale as q = x·inverse corrected by one
+// residual step (Markstein): the correctly rounded quotient for every value a field
+// of up to 24 bits gives, snorm (x in [-half, half] over the half range) and unorm
+// (x in [0, scale] over 2^bits - 1), as the division gives it.
+TEST(KeyLanes, TheResidualStepRoundsEveryFieldQuotientAsADivision) {
+  size_t mismatches = 0, checked = 0;
+  const auto check = [&](double x, double scale, double inverse, int bits) {
+    const double q = x * inverse;
+    const double corrected = std::fma(std::fma(-q, scale, x), inverse, q);
+    ++checked;
+    if (!same_bits(corrected, x / scale) && mismatches++ < 3)
+      ADD_FAILURE() << bits << " bits, " << x << " / " << scale << ": " << corrected << " vs " << x / scale;
+  };
+  for (int bits = 1; bits <= 24; ++bits) {
+    const double scale = double((uint64_t(1) << bits) - 1), inverse = 1.0 / scale;
+    for (double x = 0; x <= scale; x += 1.0) check(x, scale, inverse, bits);
+    if (bits < 2) continue;
+    const double half = double((uint64_t(1) << (bits - 1)) - 1), inverse_half = 1.0 / half;
+    for (double x = -half; x <= half; x += 1.0) check(x, half, inverse_half, bits);
+  }
+  EXPECT_EQ(mismatches, 0u) << checked << " quotients";
+  EXPECT_GT(checked, size_t(1) << 25);
+}
+
+}  // namespace
+}  // namespace vela
