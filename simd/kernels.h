@@ -96,7 +96,8 @@ struct ChainCrossings {
 };
 using ChainCrossFn = void (*)(ChainCrossings& crossings);
 
-// Key segments of the velocity, expmap and keyframe codecs, batched: lane l decodes
+// Key segments of the velocity, expmap and keyframe codecs, batched (rotations,
+// translations and scales): lane l decodes
 // one track's segment at its key from the key's fields, in double, as the codec's
 // scalar decoder (src/codec/*_codec.cpp, src/quant/*.cpp) and the runtime's scalar
 // write (runtime/lane_writers.h) compute it, bit for bit: each operation in the same
@@ -153,10 +154,14 @@ struct VelocityKeys {
   alignas(64) float rate[kLanes];
 };
 
-// The expmap codec: the rotation vectors of the segment's first key [0] and its
-// last [1], each component a unorm code in its range [min, min + extent] (extent 0:
-// min), and 1 / (frame1 - frame0). Out: c = v0, d = delta per frame.
-struct ExpmapKeys {
+// Two keys' vectors of range fields: the expmap codec's rotation vectors, or the
+// values of a translation or scale track of the velocity, expmap and keyframe codecs.
+// In, for the segment's first key [0] and its last [1]: each component a unorm code
+// in its range [min, min + extent] (extent 0: min); 1 / (frame1 - frame0). Out: the
+// segment's start v0 and its change per frame, delta (the expmap codec: after
+// choosing the keys' representatives nearest each other), as the streams hold them
+// (RotationStreams c and d; VectorStreams value and velocity).
+struct VectorKeys {
   static constexpr size_t kLanes = kKeyLanes;
   size_t count;
   alignas(64) double code[2][3][kLanes];
@@ -165,12 +170,12 @@ struct ExpmapKeys {
   alignas(64) double min[3][kLanes];
   alignas(64) double extent[3][kLanes];
   alignas(64) double inverse_frames[kLanes];
-  alignas(64) float c[3][kLanes];
-  alignas(64) float d[3][kLanes];
+  alignas(64) float v0[3][kLanes];
+  alignas(64) float delta[3][kLanes];
 };
 using KeyframeKeysFn = void (*)(KeyframeKeys& keys);
 using VelocityKeysFn = void (*)(VelocityKeys& keys);
-using ExpmapKeysFn = void (*)(ExpmapKeys& keys);
+using VectorKeysFn = void (*)(VectorKeys& keys);
 
 // The frames [from, until) inside every lane's [frame0, frame1): the largest frame0
 // and the smallest frame1 of `padded_count` lanes (a multiple of kBlock).
@@ -188,7 +193,8 @@ struct KernelTable {
   FrameWindowFn frame_window = nullptr;
   KeyframeKeysFn decode_keyframe_keys = nullptr;
   VelocityKeysFn decode_velocity_keys = nullptr;
-  ExpmapKeysFn decode_expmap_keys = nullptr;
+  VectorKeysFn decode_expmap_keys = nullptr;
+  VectorKeysFn decode_vector_keys = nullptr;
 };
 
 template <class Tag>
@@ -204,7 +210,8 @@ struct Kernels {
   static FrameWindow frame_window(const int32_t* frame0, const int32_t* frame1, size_t padded_count);
   static void decode_keyframe_keys(KeyframeKeys& keys);
   static void decode_velocity_keys(VelocityKeys& keys);
-  static void decode_expmap_keys(ExpmapKeys& keys);
+  static void decode_expmap_keys(VectorKeys& keys);
+  static void decode_vector_keys(VectorKeys& keys);
 };
 
 extern template struct Kernels<ScalarTag>;

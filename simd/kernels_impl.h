@@ -288,10 +288,17 @@ void Kernels<Tag>::decode_velocity_keys(VelocityKeys& keys) {
 }
 
 template <class Tag>
-void Kernels<Tag>::decode_expmap_keys(ExpmapKeys& keys) {
+void Kernels<Tag>::decode_expmap_keys(VectorKeys& keys) {
   using O = typename OpsFor<Tag>::type;
   assert(keys.count <= kKeyLanes);
-  for (size_t i = 0; i < keys.count; i += O::double_width) impl::expmap_lanes<O>(keys, i);
+  for (size_t i = 0; i < keys.count; i += O::double_width) impl::vector_lanes<O, true>(keys, i);
+}
+
+template <class Tag>
+void Kernels<Tag>::decode_vector_keys(VectorKeys& keys) {
+  using O = typename OpsFor<Tag>::type;
+  assert(keys.count <= kKeyLanes);
+  for (size_t i = 0; i < keys.count; i += O::double_width) impl::vector_lanes<O, false>(keys, i);
 }
 
 template <class Tag>
@@ -315,9 +322,16 @@ const KernelTable& Kernels<Tag>::table() {
         &sample<Variant::onlerp, aos>, &sample<Variant::expmap_poly, aos>,            \
         &sample<Variant::expmap_sincos, aos>, &sample<Variant::nlerp, aos>            \
   }
-  static constexpr KernelTable kTable{
-      O::width,      VELA_KERNELS_ROW(false), VELA_KERNELS_ROW(true), &find_stale,        &cross_chained_keys,
-      &frame_window, &decode_keyframe_keys,   &decode_velocity_keys,  &decode_expmap_keys};
+  static constexpr KernelTable kTable{O::width,
+                                      VELA_KERNELS_ROW(false),
+                                      VELA_KERNELS_ROW(true),
+                                      &find_stale,
+                                      &cross_chained_keys,
+                                      &frame_window,
+                                      &decode_keyframe_keys,
+                                      &decode_velocity_keys,
+                                      &decode_expmap_keys,
+                                      &decode_vector_keys};
 #undef VELA_KERNELS_ROW
   return kTable;
 }

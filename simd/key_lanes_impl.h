@@ -1,10 +1,10 @@
-// simd/key_lanes_impl.h — key segments of the velocity, expmap and keyframe codecs,
-// several tracks per step, in double lanes (Kernels<Tag>::decode_*_keys). Included
-// only by kernels_impl.h.
+// simd/key_lanes_impl.h — key segments of the velocity, expmap and keyframe codecs
+// (rotations; translations and scales), several tracks per step, in double lanes
+// (Kernels<Tag>::decode_*_keys). Included only by kernels_impl.h.
 //
 // Each lane does what the scalar path does for one track's segment, operation for
 // operation and in the same order: the codec's decoder (src/codec/velocity_codec.cpp,
-// expmap_codec.cpp, keyframe_codec.cpp, with src/quant/smallest_three.cpp,
+// expmap_codec.cpp, keyframe_codec.cpp, vector_track_codec.cpp, with src/quant/smallest_three.cpp,
 // octahedral.cpp, fixed_point.cpp) and the runtime's scalar write of the segment
 // (runtime/lane_writers.h). IEEE + − × ÷ √ round the same in a lane as in a scalar
 // register and nothing is fused implicitly (-ffp-contract=off); the one fused
@@ -177,11 +177,13 @@ inline Vec3D<O> select_less_vec(const typename O::D& x, const typename O::D& y, 
           O::select_less_double(x, y, if_less.z, otherwise.z)};
 }
 
-// codec::expmap_key (the representatives nearest each other, the first pair in the
-// order (a, b), (a, b'), (a', b), (a', b') of those equally near), then the
-// runtime's write: c = v0, d = delta.
-template <class O>
-inline void expmap_lanes(ExpmapKeys& keys, size_t i) {
+// A track's two key vectors (codec::decode_vector's read_value, codec::expmap_key's
+// read_log: the same fields); for the expmap codec (kRepresentatives) the pair of
+// their representatives nearest each other, the first in the order (a, b), (a, b'),
+// (a', b), (a', b') of those equally near (codec::expmap_key). Then v0 = a and
+// delta = (b − a) · (1 / span), and the runtime's write (floats).
+template <class O, bool kRepresentatives>
+inline void vector_lanes(VectorKeys& keys, size_t i) {
   using D = typename O::D;
   Vec3D<O> ends[2];
   for (int which = 0; which < 2; ++which) {
@@ -192,25 +194,27 @@ inline void expmap_lanes(ExpmapKeys& keys, size_t i) {
                             O::load_double(keys.extent[c] + i));
     ends[which] = {v[0], v[1], v[2]};
   }
-  const Vec3D<O> as[2] = {ends[0], other_representative_lanes<O>(ends[0])};
-  const Vec3D<O> bs[2] = {ends[1], other_representative_lanes<O>(ends[1])};
-  Vec3D<O> a = as[0], b = bs[0];
-  D best = distance_squared_lanes<O>(as[0], bs[0]);
-  for (int k = 1; k < 4; ++k) {
-    const Vec3D<O>& ak = as[k / 2];
-    const Vec3D<O>& bk = bs[k % 2];
-    const D d = distance_squared_lanes<O>(ak, bk);
-    a = select_less_vec<O>(d, best, ak, a);
-    b = select_less_vec<O>(d, best, bk, b);
-    best = O::select_less_double(d, best, d, best);
+  Vec3D<O> a = ends[0], b = ends[1];
+  if constexpr (kRepresentatives) {
+    const Vec3D<O> as[2] = {ends[0], other_representative_lanes<O>(ends[0])};
+    const Vec3D<O> bs[2] = {ends[1], other_representative_lanes<O>(ends[1])};
+    D best = distance_squared_lanes<O>(as[0], bs[0]);
+    for (int k = 1; k < 4; ++k) {
+      const Vec3D<O>& ak = as[k / 2];
+      const Vec3D<O>& bk = bs[k % 2];
+      const D d = distance_squared_lanes<O>(ak, bk);
+      a = select_less_vec<O>(d, best, ak, a);
+      b = select_less_vec<O>(d, best, bk, b);
+      best = O::select_less_double(d, best, d, best);
+    }
   }
   const D inverse_frames = O::load_double(keys.inverse_frames + i);
   const D v0[3] = {a.x, a.y, a.z};
   const D delta[3] = {(b.x - a.x) * inverse_frames, (b.y - a.y) * inverse_frames,
                       (b.z - a.z) * inverse_frames};
   for (int c = 0; c < 3; ++c) {
-    O::store_as_float(keys.c[c] + i, v0[c]);
-    O::store_as_float(keys.d[c] + i, delta[c]);
+    O::store_as_float(keys.v0[c] + i, v0[c]);
+    O::store_as_float(keys.delta[c] + i, delta[c]);
   }
 }
 

@@ -1,6 +1,7 @@
 // The batched key decoders (runtime::KeyBatch and the kernels of simd::VelocityKeys,
-// ExpmapKeys, KeyframeKeys) of every supported ISA against the scalar decoders, bit
-// for bit: tracks of every field width they take, every code of every field up to
+// KeyframeKeys, VectorKeys) of every supported ISA against the scalar decoders, bit
+// for bit: rotation tracks of the three codecs and translation or scale tracks, of
+// every field width they take, every code of every field up to
 // 10 bits (samples and the edges above), segments shorter and longer than the
 // tables of inverses; and the exact-quotient step the FMA ISAs use, for every code
 // of every width up to 24 bits.
@@ -109,22 +110,27 @@ Track random_track(Codec codec, const uint8_t (&bits)[3], std::mt19937& rng) {
   return t;
 }
 
-// A RotationStore over `lanes` lanes of each stream.
+// A RotationStore and a VectorStore over `lanes` lanes of each stream.
 struct Streams {
   explicit Streams(size_t lanes)
-      : floats(17, std::vector<float>(lanes, 0.0f)), ints(2, std::vector<int32_t>(lanes, 0)) {
+      : floats(23, std::vector<float>(lanes, 0.0f)), ints(4, std::vector<int32_t>(lanes, 0)) {
     size_t next = 0;
-    for (float*& p : store.a) p = floats[next++].data();
-    for (float*& p : store.b) p = floats[next++].data();
-    for (float*& p : store.c) p = floats[next++].data();
-    for (float*& p : store.d) p = floats[next++].data();
-    store.rate = floats[next++].data();
-    store.frame0 = ints[0].data();
-    store.frame1 = ints[1].data();
+    for (float*& p : rotation.a) p = floats[next++].data();
+    for (float*& p : rotation.b) p = floats[next++].data();
+    for (float*& p : rotation.c) p = floats[next++].data();
+    for (float*& p : rotation.d) p = floats[next++].data();
+    rotation.rate = floats[next++].data();
+    for (float*& p : vector.value) p = floats[next++].data();
+    for (float*& p : vector.velocity) p = floats[next++].data();
+    rotation.frame0 = ints[0].data();
+    rotation.frame1 = ints[1].data();
+    vector.frame0 = ints[2].data();
+    vector.frame1 = ints[3].data();
   }
   std::vector<std::vector<float>> floats;
   std::vector<std::vector<int32_t>> ints;
-  runtime::RotationStore store{};
+  runtime::RotationStore rotation{};
+  runtime::VectorStore vector{};
 };
 
 RotationSegment scalar_segment(const codec::TrackView& view, uint32_t key) {
@@ -138,23 +144,35 @@ RotationSegment scalar_segment(const codec::TrackView& view, uint32_t key) {
   }
 }
 
-// Lanes of `track` that differ between the scalar decode + write and the batch.
-size_t mismatches_of(const simd::KernelTable& kernels, const Track& track, const std::string& what) {
+// Segments of `track` whose lanes differ between the scalar decode + write and the
+// batch: a rotation track of its codec, or (`vector`) a translation or scale track.
+size_t mismatches_of(const simd::KernelTable& kernels, const Track& track, bool vector,
+                     const std::string& what) {
   const codec::TrackView view = track.view();
-  EXPECT_TRUE(runtime::KeyBatch::takes(view)) << what;
   const size_t segments = track.frames.size() - 1;
   Streams want(segments), got(segments);
-  std::vector<RotationSegment> caches(segments);
-  runtime::KeyBatch batch(track.codec, segments);
+  std::vector<RotationSegment> rotations(segments);
+  std::vector<VectorSegment> vectors(segments);
+  runtime::RotationKeyBatch rotation_batch(track.codec, segments);
+  runtime::VectorKeyBatch vector_batch(track.codec, segments);
+  EXPECT_TRUE(vector ? runtime::VectorKeyBatch::takes(view) : runtime::RotationKeyBatch::takes(view)) << what;
   for (uint32_t k = 0; k < segments; ++k) {
-    runtime::write_rotation(want.store, track.codec, k, scalar_segment(view, k));
-    batch.add(view, k, k, caches[k]);
+    if (vector) {
+      runtime::write_vector(want.vector, k, codec::decode_vector(view, track.frames[k], {0, 0, 0}));
+      vector_batch.add(view, k, k, vectors[k]);
+    } else {
+      runtime::write_rotation(want.rotation, track.codec, k, scalar_segment(view, k));
+      rotation_batch.add(view, k, k, rotations[k]);
+    }
   }
-  batch.flush(kernels, got.store);
+  rotation_batch.flush(kernels, got.rotation);
+  vector_batch.flush(kernels, got.vector);
   size_t mismatches = 0;
   for (size_t k = 0; k < segments; ++k) {
-    bool same =
-        caches[k].key == k && caches[k].frame0 == track.frames[k] && caches[k].frame1 == track.frames[k + 1];
+    const uint32_t key = vector ? vectors[k].key : rotations[k].key;
+    const uint32_t frame0 = vector ? vectors[k].frame0 : rotations[k].frame0;
+    const uint32_t frame1 = vector ? vectors[k].frame1 : rotations[k].frame1;
+    bool same = key == k && frame0 == track.frames[k] && frame1 == track.frames[k + 1];
     for (size_t s = 0; s < want.floats.size(); ++s)
       same = same && std::memcmp(&want.floats[s][k], &got.floats[s][k], sizeof(float)) == 0;
     for (size_t s = 0; s < want.ints.size(); ++s) same = same && want.ints[s][k] == got.ints[s][k];
@@ -195,8 +213,15 @@ TEST(KeyLanes, EveryIsaDecodesEveryCodecsKeysAsTheScalarDecoders) {
         const std::string what = std::string(isa_name(isa)) + " " + codec_name(codec) + " bits " +
                                  std::to_string(w[0]) + "/" + std::to_string(w[1]) + "/" +
                                  std::to_string(w[2]);
-        mismatches += mismatches_of(kernels, random_track(codec, bits, rng), what);
+        mismatches += mismatches_of(kernels, random_track(codec, bits, rng), false, what);
         ++tracks;
+        if (codec != Codec::expmap) continue;  // (translations and scales: the same fields)
+        for (const Codec vector_codec : {Codec::velocity, Codec::keyframe, Codec::expmap}) {
+          Track t = random_track(Codec::expmap, bits, rng);
+          t.codec = vector_codec;
+          mismatches +=
+              mismatches_of(kernels, t, true, what + " as a vector track of " + codec_name(vector_codec));
+        }
       }
       EXPECT_EQ(mismatches, 0u) << isa_name(isa) << " " << codec_name(codec) << " (" << tracks << " tracks)";
     }
@@ -209,15 +234,16 @@ TEST(KeyLanes, EveryIsaDecodesEveryCodecsKeysAsTheScalarDecoders) {
 TEST(KeyLanes, TracksOutsideTheTestedWidthsAreNotBatched) {
   std::mt19937 rng(5);
   const uint8_t wide_axis[3] = {12, 25, 10}, wide_field[3] = {8, 8, 25}, widest_pose[3] = {21, 0, 0};
-  EXPECT_FALSE(runtime::KeyBatch::takes(random_track(Codec::velocity, wide_axis, rng).view()));
-  EXPECT_FALSE(runtime::KeyBatch::takes(random_track(Codec::expmap, wide_field, rng).view()));
+  EXPECT_FALSE(runtime::RotationKeyBatch::takes(random_track(Codec::velocity, wide_axis, rng).view()));
+  EXPECT_FALSE(runtime::RotationKeyBatch::takes(random_track(Codec::expmap, wide_field, rng).view()));
+  EXPECT_FALSE(runtime::VectorKeyBatch::takes(random_track(Codec::expmap, wide_field, rng).view()));
   Track keyframe = random_track(Codec::keyframe, {20, 0, 0}, rng);
-  EXPECT_TRUE(runtime::KeyBatch::takes(keyframe.view()));
+  EXPECT_TRUE(runtime::RotationKeyBatch::takes(keyframe.view()));
   keyframe.header.bits[0] = widest_pose[0];
-  EXPECT_FALSE(runtime::KeyBatch::takes(keyframe.view()));
+  EXPECT_FALSE(runtime::RotationKeyBatch::takes(keyframe.view()));
   keyframe.header.bits[0] = 20;
   keyframe.header.kind = TrackKind::constant;
-  EXPECT_FALSE(runtime::KeyBatch::takes(keyframe.view()));
+  EXPECT_FALSE(runtime::RotationKeyBatch::takes(keyframe.view()));
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }

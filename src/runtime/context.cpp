@@ -251,9 +251,15 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
-  size_t batched = 0;
-  for (const codec::TrackView& view : s.views.rotation) batched += KeyBatch::takes(view) ? 1 : 0;
-  s.keys = std::make_unique<KeyBatch>(s.clip->codec, batched);
+  size_t rotations = 0, vectors = 0;
+  for (const codec::TrackView& view : s.views.rotation) rotations += RotationKeyBatch::takes(view) ? 1 : 0;
+  for (const auto* views : {&s.views.translation, &s.views.scale}) {
+    size_t taken = 0;
+    for (const codec::TrackView& view : *views) taken += VectorKeyBatch::takes(view) ? 1 : 0;
+    vectors = std::max(vectors, taken);
+  }
+  s.rotation_keys = std::make_unique<RotationKeyBatch>(s.clip->codec, rotations);
+  s.vector_keys = std::make_unique<VectorKeyBatch>(s.clip->codec, vectors);
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
 }
@@ -276,7 +282,8 @@ Context::State::~State() = default;
 
 void Context::State::abandon_queued() {
   if (crossings) crossings->abandon();
-  if (keys) keys->abandon();
+  if (rotation_keys) rotation_keys->abandon();
+  if (vector_keys) vector_keys->abandon();
 }
 
 void Context::State::invalidate() {
@@ -324,7 +331,7 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
   const int32_t frame = int32_t(lookup_frame);
   const std::vector<Transformd>& bind = clip->skeleton.bind_pose;
   const auto flush_queued = [&] {
-    keys->flush(*kernels, rotation);
+    rotation_keys->flush(*kernels, rotation);
     crossings->flush(*kernels, rotation);
   };
   const auto refresh_rotation = [&](size_t j) {
@@ -338,30 +345,31 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
         write_chained_rotation(rotation, j, view, *slot);
       return;
     }
-    if (KeyBatch::takes(view))
-      return keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
+    if (RotationKeyBatch::takes(view))
+      return rotation_keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
     fetch_rotation(view, bind[j].rotation, lookup_frame, cache);
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
-  const auto nothing = [] {};
   refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, refresh_rotation,
                   flush_queued);
-  refresh_channel(
-      *this, fresh_translation, translation.frame0, translation.frame1, frame,
-      [&](size_t j) {
-        VectorCache& cache = translation_caches[j];
-        fetch_vector(views.translation[j], bind[j].translation, lookup_frame, cache);
-        write_vector(translation, j, cache.segment);
-      },
-      nothing);
-  refresh_channel(
-      *this, fresh_scale, scale.frame0, scale.frame1, frame,
-      [&](size_t j) {
-        VectorCache& cache = scale_caches[j];
-        fetch_vector(views.scale[j], bind[j].scale, lookup_frame, cache);
-        write_vector(scale, j, cache.segment);
-      },
-      nothing);
+  const auto refresh_vectors = [&](FreshFrames& fresh, VectorStore& store,
+                                   const std::vector<codec::TrackView>& tracks,
+                                   std::vector<VectorCache>& caches, auto bind_of) {
+    refresh_channel(
+        *this, fresh, store.frame0, store.frame1, frame,
+        [&](size_t j) {
+          VectorCache& cache = caches[j];
+          const codec::TrackView& view = tracks[j];
+          if (VectorKeyBatch::takes(view))
+            return vector_keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
+          fetch_vector(view, bind_of(j), lookup_frame, cache);
+          write_vector(store, j, cache.segment);
+        },
+        [&] { vector_keys->flush(*kernels, store); });
+  };
+  refresh_vectors(fresh_translation, translation, views.translation, translation_caches,
+                  [&](size_t j) { return bind[j].translation; });
+  refresh_vectors(fresh_scale, scale, views.scale, scale_caches, [&](size_t j) { return bind[j].scale; });
 }
 
 Context::Context(const CompressedClip& clip) : Context(clip, clip.variant, default_isa()) {}

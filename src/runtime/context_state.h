@@ -20,6 +20,7 @@ namespace vela {
 
 namespace runtime {
 class ChainCrossingBatch;
+template <class Segment>
 class KeyBatch;
 
 // 64-byte aligned bytes, freed with the matching aligned delete.
@@ -97,8 +98,11 @@ struct Context::State {
   std::vector<float*> rotation_slots, translation_slots, scale_slots;
   std::vector<uint32_t> stale_lanes;  // scratch of find_stale
   uint64_t table_steps = 0;  // channel refreshes from the table's frame steps, unsearched (for tests)
-  std::unique_ptr<runtime::ChainCrossingBatch> crossings;    // the chained tracks' queued steps
-  std::unique_ptr<runtime::KeyBatch> keys;  // the other codecs' queued keys
+  std::unique_ptr<runtime::ChainCrossingBatch> crossings;  // the chained tracks' queued steps
+  // The other codecs' queued keys: rotations, and translations or scales (one refresh
+  // after the other).
+  std::unique_ptr<runtime::KeyBatch<RotationSegment>> rotation_keys;
+  std::unique_ptr<runtime::KeyBatch<VectorSegment>> vector_keys;
 
   // Sets args.frame/frac for `time` and refreshes every stale lane: inline up to the
   // check that none is (most poses), so that the kernel's inputs are ready soon.

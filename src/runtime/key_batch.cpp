@@ -62,7 +62,8 @@ uint64_t key_offset(const codec::TrackView& view, uint32_t key) {
 }
 
 // As codec::decode_keyframe_key reads the segment's two keys.
-void stage(simd::KeyframeKeys& lanes, size_t l, const KeyBatch::Pending& p) {
+template <class Pending>
+void stage(simd::KeyframeKeys& lanes, size_t l, const Pending& p) {
   const codec::TrackView& view = *p.view;
   const int bits = view.header.bits[0];
   const quant::BitReader in = view.reader();
@@ -72,7 +73,8 @@ void stage(simd::KeyframeKeys& lanes, size_t l, const KeyBatch::Pending& p) {
 }
 
 // As codec::decode_velocity_key reads the key: pose, axis u and v, angle.
-void stage(simd::VelocityKeys& lanes, size_t l, const KeyBatch::Pending& p) {
+template <class Pending>
+void stage(simd::VelocityKeys& lanes, size_t l, const Pending& p) {
   const codec::TrackView& view = *p.view;
   const int pose_bits = view.header.bits[0], axis_bits = view.header.bits[1],
             angle_bits = view.header.bits[2];
@@ -89,12 +91,14 @@ void stage(simd::VelocityKeys& lanes, size_t l, const KeyBatch::Pending& p) {
   lanes.frames[l] = codec::segment_frames(view.frames[p.key], view.frames[p.key + 1]);
 }
 
-// As codec::expmap_key reads the segment's two rotation vectors.
-void stage(simd::ExpmapKeys& lanes, size_t l, const KeyBatch::Pending& p) {
+// As codec::expmap_key (read_log) and codec::decode_vector (read_value) read the
+// segment's two keys: three range fields each.
+template <class Pending>
+void stage(simd::VectorKeys& lanes, size_t l, const Pending& p) {
   const codec::TrackView& view = *p.view;
   const quant::BitReader in = view.reader();
   for (int which = 0; which < 2; ++which) {
-    uint64_t offset = key_offset(view, p.key + which);
+    uint64_t offset = key_offset(view, p.key + uint32_t(which));
     for (int c = 0; c < 3; ++c) {
       const int bits = view.header.bits[c];
       stage_unorm(lanes.code[which][c][l], lanes.scale[c][l], lanes.inverse_scale[c][l],
@@ -106,12 +110,14 @@ void stage(simd::ExpmapKeys& lanes, size_t l, const KeyBatch::Pending& p) {
     lanes.min[c][l] = double(view.params[c]);
     lanes.extent[c][l] = view.header.bits[c] == 0 ? 0.0 : double(view.params[3 + c]);
   }
-  const uint32_t span = view.frames[p.key + 1] - view.frames[p.key];  // (as expmap_key: a uint32 difference)
+  const uint32_t span =
+      view.frames[p.key + 1] - view.frames[p.key];  // (a uint32 difference, as they take it)
   lanes.inverse_frames[l] = span < kInverseFrames.size() ? kInverseFrames[span] : 1.0 / double(span);
 }
 
 // Lane l's constants into joint j's lane of `out`, as write_rotation writes them.
-void write(const simd::KeyframeKeys& lanes, size_t l, const KeyBatch::Pending& p, RotationStore& out) {
+template <class Pending>
+void write(const simd::KeyframeKeys& lanes, size_t l, const Pending& p, RotationStore& out) {
   for (int c = 0; c < 4; ++c) {
     out.a[c][p.joint] = lanes.a[c][l];
     out.b[c][p.joint] = lanes.b[c][l];
@@ -120,7 +126,8 @@ void write(const simd::KeyframeKeys& lanes, size_t l, const KeyBatch::Pending& p
   out.rate[p.joint] = keyframe_rate(p.view->frames[p.key], p.view->frames[p.key + 1]);
 }
 
-void write(const simd::VelocityKeys& lanes, size_t l, const KeyBatch::Pending& p, RotationStore& out) {
+template <class Pending>
+void write(const simd::VelocityKeys& lanes, size_t l, const Pending& p, RotationStore& out) {
   for (int c = 0; c < 4; ++c) {
     out.a[c][p.joint] = lanes.a[c][l];
     out.b[c][p.joint] = lanes.b[c][l];
@@ -129,17 +136,28 @@ void write(const simd::VelocityKeys& lanes, size_t l, const KeyBatch::Pending& p
   out.rate[p.joint] = lanes.rate[l];
 }
 
-void write(const simd::ExpmapKeys& lanes, size_t l, const KeyBatch::Pending& p, RotationStore& out) {
+template <class Pending>
+void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, RotationStore& out) {  // expmap
   for (int c = 0; c < 3; ++c) {
-    out.c[c][p.joint] = lanes.c[c][l];
-    out.d[c][p.joint] = lanes.d[c][l];
+    out.c[c][p.joint] = lanes.v0[c][l];
+    out.d[c][p.joint] = lanes.delta[c][l];
   }
 }
 
-}  // namespace
+template <class Pending>
+void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, VectorStore& out) {
+  for (int c = 0; c < 3; ++c) {
+    out.value[c][p.joint] = lanes.v0[c][l];
+    out.velocity[c][p.joint] = lanes.delta[c][l];
+  }
+}
 
-bool KeyBatch::takes(const codec::TrackView& view) {
-  if (view.header.kind != TrackKind::animated) return false;
+bool range_fields_within(const codec::TrackView& view) {
+  return within(view.header.bits[0], 0, kWidestField) && within(view.header.bits[1], 0, kWidestField) &&
+         within(view.header.bits[2], 0, kWidestField) && view.params.size() >= 6;
+}
+
+bool rotation_taken(const codec::TrackView& view) {
   const int b0 = view.header.bits[0], b1 = view.header.bits[1], b2 = view.header.bits[2];
   switch (view.codec) {
     case Codec::keyframe:
@@ -148,18 +166,29 @@ bool KeyBatch::takes(const codec::TrackView& view) {
       return within(b0, 2, 20) && within(b1, 4, kWidestField) && within(b2, 0, kWidestField) &&
              !view.params.empty();
     case Codec::expmap:
-      return within(b0, 0, kWidestField) && within(b1, 0, kWidestField) && within(b2, 0, kWidestField) &&
-             view.params.size() >= 6;
+      return range_fields_within(view);
     case Codec::velocity_chained:
       return false;
   }
   return false;
 }
 
+}  // namespace
+
+template <class Segment>
+bool KeyBatch<Segment>::takes(const codec::TrackView& view) {
+  if (view.header.kind != TrackKind::animated) return false;
+  if constexpr (std::is_same_v<Segment, RotationSegment>)
+    return rotation_taken(view);
+  else
+    return view.codec != Codec::velocity_chained && range_fields_within(view);
+}
+
+template <class Segment>
 template <class Lanes>
-void KeyBatch::flush_as(void (*decode)(Lanes&), RotationStore& out) {
-  // One per thread and codec, hot in cache whichever Context runs (lanes past
-  // `count` hold what an earlier batch left, or zeros: computed and ignored).
+void KeyBatch<Segment>::flush_as(void (*decode)(Lanes&), Store& out) {
+  // One per thread and kind of lanes, hot in cache whichever Context runs (lanes
+  // past `count` hold what an earlier batch left, or zeros: computed and ignored).
   static thread_local Lanes lanes{};
   try {
     for (size_t begin = 0; begin < pending_.size(); begin += simd::kKeyLanes) {
@@ -184,19 +213,26 @@ void KeyBatch::flush_as(void (*decode)(Lanes&), RotationStore& out) {
   pending_.clear();
 }
 
-void KeyBatch::flush(const simd::KernelTable& kernels, RotationStore& out) {
+template <class Segment>
+void KeyBatch<Segment>::flush(const simd::KernelTable& kernels, Store& out) {
   if (pending_.empty()) return;
-  switch (codec_) {
-    case Codec::keyframe:
-      return flush_as(kernels.decode_keyframe_keys, out);
-    case Codec::velocity:
-      return flush_as(kernels.decode_velocity_keys, out);
-    case Codec::expmap:
-      return flush_as(kernels.decode_expmap_keys, out);
-    case Codec::velocity_chained:
-      break;
+  if constexpr (std::is_same_v<Segment, VectorSegment>) {
+    flush_as(kernels.decode_vector_keys, out);
+  } else {
+    switch (codec_) {
+      case Codec::keyframe:
+        return flush_as(kernels.decode_keyframe_keys, out);
+      case Codec::velocity:
+        return flush_as(kernels.decode_velocity_keys, out);
+      case Codec::expmap:
+        return flush_as(kernels.decode_expmap_keys, out);
+      case Codec::velocity_chained:
+        abandon();  // (takes() takes no track of it)
+    }
   }
-  abandon();  // (takes() takes no track of it)
 }
+
+template class KeyBatch<RotationSegment>;
+template class KeyBatch<VectorSegment>;
 
 }  // namespace vela::runtime

@@ -1,14 +1,16 @@
-// Internal: the animated rotation tracks of the velocity, expmap and keyframe codecs
-// that a refresh finds stale, gathered and decoded together in the ISA's double
-// lanes (simd::VelocityKeys, ExpmapKeys, KeyframeKeys: simd/key_lanes_impl.h). Each
-// track's search and bit reads stay scalar (every track has its own key frames and
-// widths); the arithmetic of its key, chains of divisions and square roots, runs
-// several tracks at a time. A random seek refreshes every animated track at once:
-// their chains then share instructions instead of following each other.
+// Internal: the animated tracks of the velocity, expmap and keyframe codecs that a
+// refresh finds stale, gathered and decoded together in the ISA's double lanes
+// (simd::VelocityKeys, KeyframeKeys, VectorKeys: simd/key_lanes_impl.h); rotations in
+// one batch, translations and scales in another. Each track's search and bit reads
+// stay scalar (every track has its own key frames and widths); the arithmetic of its
+// key, chains of divisions and square roots, runs several tracks at a time. A random
+// seek refreshes every animated track at once: their chains then share instructions
+// instead of following each other.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 #include <vector>
 
 #include "codec/track_view.h"
@@ -19,24 +21,28 @@
 namespace vela::runtime {
 
 // A Context's (kept: its queue is sized once, for all the tracks it takes).
+// Segment: RotationSegment (into a RotationStore) or VectorSegment (VectorStore).
+template <class Segment>
 class KeyBatch {
  public:
+  using Store = std::conditional_t<std::is_same_v<Segment, RotationSegment>, RotationStore, VectorStore>;
+
   KeyBatch(Codec codec, size_t tracks) : codec_(codec) { pending_.reserve(tracks); }
 
-  // Whether `view` is a track this batch decodes: animated, of the velocity, expmap
-  // or keyframe codec, each field of a width its decoder accepts and the kernels'
-  // tests cover (up to 24 bits; any other track is decoded by codec::decode_*_key,
-  // which reports a width it does not accept).
+  // Whether `view` is a track this batch decodes: animated, not velocity_chained,
+  // each field of a width its decoder accepts and the kernels' tests cover (up to 24
+  // bits; any other track is decoded by the codec's scalar decoder, which reports a
+  // width it does not accept).
   static bool takes(const codec::TrackView& view);
   // Queues `joint`'s track `view` (which it takes) for its segment at `key` (which
   // starts one); `segment` is where its cache keeps it.
-  void add(const codec::TrackView& view, uint32_t key, size_t joint, RotationSegment& segment) {
+  void add(const codec::TrackView& view, uint32_t key, size_t joint, Segment& segment) {
     pending_.push_back({&view, key, joint, &segment});
   }
   // Decodes every queued segment, writes its lane of `out` (constants and frames) and
   // its cache's key and frames (all a later search reads of it). If a key cannot be
   // read (vela::Error), the rest are abandoned (their lanes stay stale) and it throws.
-  void flush(const simd::KernelTable& kernels, RotationStore& out);
+  void flush(const simd::KernelTable& kernels, Store& out);
   // Forgets what is queued (after an error elsewhere: those lanes stay stale).
   void abandon() { pending_.clear(); }
 
@@ -44,15 +50,21 @@ class KeyBatch {
     const codec::TrackView* view;
     uint32_t key;
     size_t joint;
-    RotationSegment* segment;
+    Segment* segment;
   };
 
  private:
   template <class Lanes>
-  void flush_as(void (*decode)(Lanes&), RotationStore& out);
+  void flush_as(void (*decode)(Lanes&), Store& out);
 
   Codec codec_;
   std::vector<Pending> pending_;
 };
+
+using RotationKeyBatch = KeyBatch<RotationSegment>;
+using VectorKeyBatch = KeyBatch<VectorSegment>;
+
+extern template class KeyBatch<RotationSegment>;
+extern template class KeyBatch<VectorSegment>;
 
 }  // namespace vela::runtime
