@@ -97,21 +97,17 @@ struct ChainCrossings {
 using ChainCrossFn = void (*)(ChainCrossings& crossings);
 
 // Key segments of the velocity, expmap and keyframe codecs, batched (rotations,
-// translations and scales): lane l decodes
-// one track's segment at its key from the key's fields, in double, as the codec's
-// scalar decoder (src/codec/*_codec.cpp, src/quant/*.cpp) and the runtime's scalar
-// write (runtime/lane_writers.h) compute it, bit for bit: each operation in the same
-// order, and each division of a field's code by its width's scale correctly rounded
-// (a division, or on FMA ISAs a product by the rounded inverse corrected by
-// Markstein's residual step: checked for every code of every width up to 24 bits in
-// tests/test_key_lanes.cpp; wider fields are not batched). A random seek decodes
-// every animated track: the divisions and square roots of many keys then share each
-// instruction, and no lane waits on a branch. Structure of arrays, 64-byte aligned;
-// a kernel computes lanes [0, count) rounded up to the ISA's double width (lanes past
-// `count` are computed too, whatever they hold, and ignored). Left uninitialized:
-// callers fill what they use. A field's code is given as a double, with its scale (a
-// snorm's half range 2^(bits-1) - 1, a unorm's 2^bits - 1) and the scale's inverse
-// rounded to nearest.
+// translations and scales): lane l decodes one track's segment at its key from the
+// key's fields, in double, as the codec's scalar decoder (src/codec/*_codec.cpp, src/quant/*.cpp) and the
+// runtime's scalar write (runtime/lane_writers.h) compute it, bit for bit: each operation in the same order,
+// and each division of a field's code by its width's scale correctly rounded (a division, or on FMA ISAs a
+// product by the rounded inverse corrected by Markstein's residual step: checked for every code of every
+// width up to 24 bits in tests/test_key_lanes.cpp; wider fields are not batched). A random seek decodes every
+// animated track: the divisions and square roots of many keys then share each instruction, and no lane waits
+// on a branch. Structure of arrays, 64-byte aligned; a kernel computes lanes [0, count) rounded up to the
+// ISA's double width (lanes past `count` are computed too, whatever they hold, and ignored). Left
+// uninitialized: callers fill what they use. A field's code is given as a double, with its scale (a snorm's
+// half range 2^(bits-1) - 1, a unorm's 2^bits - 1) and the scale's inverse rounded to nearest.
 inline constexpr size_t kKeyLanes = 16;
 
 // Smallest three: the three kept fields' codes and the dropped component's index (0-3).

@@ -24,9 +24,9 @@
 #include <cstddef>
 
 #include "codec/expmap_layout.h"
+#include "quant/smallest_three_layout.h"
 #include "simd/chain_crossings_impl.h"  // QuatD, multiply
 #include "simd/kernels.h"
-#include "vela/quantize.h"
 
 namespace vela::simd::impl {
 
@@ -34,6 +34,17 @@ template <class O>
 struct Vec3D {
   typename O::D x, y, z;
 };
+
+// normalize(v) as vela/math.h writes it: len > 0 ? v · (1 / len) : x.
+template <class O>
+inline Vec3D<O> normalized(const Vec3D<O>& v) {
+  using D = typename O::D;
+  const D len = O::sqrt_double(v.x * v.x + v.y * v.y + v.z * v.z);
+  const D one = O::splat_double(1.0), zero = O::splat_double(0.0);
+  const D inv = one / len;
+  return {O::select_positive(len, v.x * inv, one), O::select_positive(len, v.y * inv, zero),
+          O::select_positive(len, v.z * inv, zero)};
+}
 
 // std::min(a, b), std::max(a, b) and −x, as the scalar code rounds them.
 template <class O>
@@ -84,13 +95,8 @@ inline QuatD<O> smallest_three_lanes(const SmallestThreeLanes& in, size_t i) {
   const auto at = [&](double index, const D& is, const D& otherwise) {
     return O::select_equal_double(dropped, index, is, otherwise);
   };
-  const QuatD<O> q = {at(0, largest, kept[0]), at(1, largest, at(0, kept[0], kept[1])),
-                      at(2, largest, at(3, kept[2], kept[1])), at(3, largest, kept[2])};
-  // normalize: len > 0 ? q · (1 / len) : identity.
-  const D len = O::sqrt_double(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w);
-  const D inv = one / len;
-  return {O::select_positive(len, q.x * inv, zero), O::select_positive(len, q.y * inv, zero),
-          O::select_positive(len, q.z * inv, zero), O::select_positive(len, q.w * inv, one)};
+  return normalized<O>({at(0, largest, kept[0]), at(1, largest, at(0, kept[0], kept[1])),
+                        at(2, largest, at(3, kept[2], kept[1])), at(3, largest, kept[2])});
 }
 
 // quant::decode_octahedral (from_square, then normalize) of codes u, v.
@@ -107,11 +113,7 @@ inline Vec3D<O> octahedral_lanes(const VelocityKeys& keys, size_t i) {
   const D minus_t = negated<O>(t);
   const D x = sx + O::select_less_double(sx, zero, t, minus_t);  // n.x += n.x >= 0 ? −t : t
   const D y = sy + O::select_less_double(sy, zero, t, minus_t);
-  // normalize: len > 0 ? n · (1 / len) : x.
-  const D len = O::sqrt_double(x * x + y * y + z * z);
-  const D inv = one / len;
-  return {O::select_positive(len, x * inv, one), O::select_positive(len, y * inv, zero),
-          O::select_positive(len, z * inv, zero)};
+  return normalized<O>(Vec3D<O>{x, y, z});
 }
 
 template <class O>

@@ -3,6 +3,7 @@
 // segment models reach the source at every key, and names round-trip.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -14,6 +15,7 @@
 #include "codec/chain_cursors.h"
 #include "codec/chain_math.h"
 #include "codec/codecs.h"
+#include "codec/track_view.h"
 #include "vela/compressed_clip.h"
 #include "vela/error.h"
 #include "vela/segment.h"
@@ -442,6 +444,26 @@ TEST(CodecNames, RoundTripAndReject) {
   EXPECT_THROW(parse_variant("fast"), Error);
   EXPECT_FALSE(variant_supports(Codec::keyframe, Variant::onlerp));
   EXPECT_FALSE(variant_supports(Codec::expmap, Variant::nlerp));
+}
+
+// codec::segment_key (branchless) is the last key at or before the frame, clamped to
+// the track's segments, as std::upper_bound finds it: for tracks of 2 to 300 keys and
+// every frame from before the first to past the last.
+TEST(CodecTracks, SegmentKeyIsTheLastKeyAtOrBeforeTheFrame) {
+  std::mt19937 rng(11);
+  size_t checked = 0;
+  for (uint32_t keys = 2; keys <= 300; keys += 1 + keys / 8) {
+    std::vector<uint32_t> frames;
+    for (uint32_t k = 0, f = uint32_t(rng() % 3); k < keys; ++k, f += 1 + uint32_t(rng() % 5))
+      frames.push_back(f);
+    for (uint32_t frame = 0; frame <= frames.back() + 3; ++frame) {
+      const ptrdiff_t at = (std::upper_bound(frames.begin(), frames.end(), frame) - frames.begin()) - 1;
+      const uint32_t want = uint32_t(std::clamp<ptrdiff_t>(at, 0, ptrdiff_t(keys) - 2));
+      ASSERT_EQ(codec::segment_key(frames, frame), want) << keys << " keys, frame " << frame;
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 5000u);
 }
 
 }  // namespace

@@ -11,9 +11,11 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "codec/codecs.h"
@@ -153,8 +155,8 @@ size_t mismatches_of(const simd::KernelTable& kernels, const Track& track, bool 
   Streams want(segments), got(segments);
   std::vector<RotationSegment> rotations(segments);
   std::vector<VectorSegment> vectors(segments);
-  runtime::RotationKeyBatch rotation_batch(track.codec, segments);
-  runtime::VectorKeyBatch vector_batch(track.codec, segments);
+  runtime::RotationKeyBatch rotation_batch(segments);
+  runtime::VectorKeyBatch vector_batch(segments);
   EXPECT_TRUE(vector ? runtime::VectorKeyBatch::takes(view) : runtime::RotationKeyBatch::takes(view)) << what;
   for (uint32_t k = 0; k < segments; ++k) {
     if (vector) {
@@ -195,7 +197,10 @@ std::vector<std::array<uint8_t, 3>> widths_of(Codec codec) {
       widths.push_back({uint8_t(std::min(w, 20)), uint8_t(std::max(w, 4)), b});
     if (codec == Codec::expmap) widths.push_back({b, uint8_t(24 - w), uint8_t((w * 7) % 25)});
   }
-  if (codec == Codec::velocity) widths.push_back({12, 16, 0});  // (no angle bits: angle 0)
+  if (codec == Codec::velocity) {
+    widths.push_back({12, 16, 0});  // (no angle bits: angle 0)
+    widths.push_back({12, 16, 1});
+  }
   return widths;
 }
 
@@ -204,6 +209,7 @@ TEST(KeyLanes, EveryIsaDecodesEveryCodecsKeysAsTheScalarDecoders) {
   for (const Isa isa : kIsas) {
     if (!isa_supported(isa)) continue;
     ++isas;
+    std::printf("[ isa ] %s\n", isa_name(isa));  // (the FMA quotient runs on avx2 and avx512 only)
     const simd::KernelTable& kernels = simd::kernels_for(isa);
     for (const Codec codec : {Codec::keyframe, Codec::velocity, Codec::expmap}) {
       std::mt19937 rng(31 + uint32_t(codec));
@@ -229,21 +235,34 @@ TEST(KeyLanes, EveryIsaDecodesEveryCodecsKeysAsTheScalarDecoders) {
   EXPECT_GE(isas, 1);
 }
 
-// A track with a field wider than the kernels' tests cover is left to the scalar
-// decoder (and so is every velocity_chained or unanimated track).
+// A track with a field wider than the kernels' tests cover, or narrower than its
+// decoder accepts, or without its params, is left to the scalar decoder (which
+// reports what it does not accept); so is every velocity_chained or unanimated track.
 TEST(KeyLanes, TracksOutsideTheTestedWidthsAreNotBatched) {
   std::mt19937 rng(5);
-  const uint8_t wide_axis[3] = {12, 25, 10}, wide_field[3] = {8, 8, 25}, widest_pose[3] = {21, 0, 0};
-  EXPECT_FALSE(runtime::RotationKeyBatch::takes(random_track(Codec::velocity, wide_axis, rng).view()));
-  EXPECT_FALSE(runtime::RotationKeyBatch::takes(random_track(Codec::expmap, wide_field, rng).view()));
-  EXPECT_FALSE(runtime::VectorKeyBatch::takes(random_track(Codec::expmap, wide_field, rng).view()));
-  Track keyframe = random_track(Codec::keyframe, {20, 0, 0}, rng);
-  EXPECT_TRUE(runtime::RotationKeyBatch::takes(keyframe.view()));
-  keyframe.header.bits[0] = widest_pose[0];
-  EXPECT_FALSE(runtime::RotationKeyBatch::takes(keyframe.view()));
-  keyframe.header.bits[0] = 20;
-  keyframe.header.kind = TrackKind::constant;
-  EXPECT_FALSE(runtime::RotationKeyBatch::takes(keyframe.view()));
+  const auto taken = [](Track t, auto change) {
+    change(t);
+    return std::pair{runtime::RotationKeyBatch::takes(t.view()), runtime::VectorKeyBatch::takes(t.view())};
+  };
+  const auto keep = [](Track&) {};
+  const Track velocity = random_track(Codec::velocity, {12, 16, 10}, rng);
+  const Track expmap = random_track(Codec::expmap, {8, 8, 8}, rng);
+  const Track keyframe = random_track(Codec::keyframe, {20, 0, 0}, rng);
+  EXPECT_TRUE(taken(velocity, keep).first);
+  EXPECT_TRUE(taken(expmap, keep).first);
+  EXPECT_TRUE(taken(expmap, keep).second);  // (as a vector track: the same fields)
+  EXPECT_TRUE(taken(keyframe, keep).first);
+  EXPECT_FALSE(taken(velocity, [](Track& t) { t.header.bits[1] = 25; }).first);  // axis
+  EXPECT_FALSE(taken(velocity, [](Track& t) { t.header.bits[1] = 3; }).first);
+  EXPECT_FALSE(taken(velocity, [](Track& t) { t.header.bits[2] = 25; }).first);  // angle
+  EXPECT_FALSE(taken(velocity, [](Track& t) { t.header.bits[0] = 1; }).first);   // pose
+  EXPECT_FALSE(taken(velocity, [](Track& t) { t.params.clear(); }).first);
+  EXPECT_FALSE(taken(keyframe, [](Track& t) { t.header.bits[0] = 21; }).first);
+  EXPECT_FALSE(taken(keyframe, [](Track& t) { t.header.kind = TrackKind::constant; }).first);
+  const std::pair<bool, bool> none{false, false};
+  EXPECT_EQ(taken(expmap, [](Track& t) { t.header.bits[2] = 25; }), none);
+  EXPECT_EQ(taken(expmap, [](Track& t) { t.params.resize(5); }), none);
+  EXPECT_EQ(taken(expmap, [](Track& t) { t.codec = Codec::velocity_chained; }), none);
 }
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "runtime/frame_position.h"
@@ -224,6 +225,38 @@ TEST(RuntimeContext, MalformedTracksAreRejectedAtConstruction) {
     EXPECT_THROW(Context(clip, default_variant(codec), Isa::scalar), Error) << codec_name(codec);
     std::vector<Transformd> exact(clip.num_joints());
     EXPECT_THROW(sample_reference(clip, 0.0, exact), Error) << codec_name(codec);
+  }
+}
+
+// Key frames that do not increase from 0 to the last frame (a clip built in memory; a
+// loaded file's always do) are refused when a Context is built, naming the track: the
+// segment searches and the batched decoders rely on them.
+TEST(RuntimeContext, KeyFramesOutOfOrderAreRejectedAtConstruction) {
+  for (const Codec codec : kCodecs) {
+    const CompressedClip& good = testing::compressed_synthetic(codec);
+    size_t joint = 0;
+    while (joint < good.rotations.size() &&
+           (good.rotations[joint].kind != TrackKind::animated || good.rotations[joint].num_keys < 3))
+      ++joint;
+    ASSERT_LT(joint, good.rotations.size()) << codec_name(codec);
+    const TrackHeader& h = good.rotations[joint];
+    const auto expect_refused = [&](const CompressedClip& bad, const std::string& message) {
+      try {
+        Context context(bad, default_variant(codec), Isa::scalar);
+        ADD_FAILURE() << codec_name(codec) << ": accepted: " << message;
+      } catch (const Error& e) {
+        const std::string what = e.what();
+        EXPECT_NE(what.find("joint " + std::to_string(joint) + " rotation: " + message), std::string::npos)
+            << what;
+      }
+    };
+    CompressedClip repeated = good;
+    repeated.key_frames[h.first_key + 2] = repeated.key_frames[h.first_key + 1];
+    expect_refused(repeated, "key 2 at frame");
+    CompressedClip short_end = good;
+    short_end.key_frames[h.first_key + h.num_keys - 1] -= 1;
+    expect_refused(short_end, "key frames run from 0");
+    Context accepted(good, default_variant(codec), Isa::scalar);  // (the clip itself plays)
   }
 }
 

@@ -162,7 +162,7 @@ TEST(SegmentTable, ContextsPlayTheSameBitsOnRealClips) {
   for (const char* name : {"13_07", "09_02_with_rising_scale"}) {
     const std::string path = testing::data_dir() + "/acl/" + name + ".acl.sjson";
     const RawClip raw = read_clip(path);
-    for (const Codec codec : {Codec::velocity_chained, Codec::velocity, Codec::keyframe}) {
+    for (const Codec codec : {Codec::velocity_chained, Codec::velocity, Codec::keyframe, Codec::expmap}) {
       CompressSettings settings;
       settings.codec = codec;
       settings.variant = default_variant(codec);

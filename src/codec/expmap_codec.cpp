@@ -19,8 +19,7 @@
 namespace vela::codec {
 namespace {
 
-constexpr double kTwoPi = kExpmapTwoPi;
-constexpr double kRebaseAbove = kTwoPi - 0.5;
+constexpr double kRebaseAbove = kExpmapTwoPi - 0.5;
 
 FieldBits bits_of(const TrackHeader& h) { return {{h.bits[0], h.bits[1], h.bits[2]}}; }
 
@@ -29,7 +28,7 @@ int record_bits(const FieldBits& bits) { return bits.b[0] + bits.b[1] + bits.b[2
 Vec3d other_representative(Vec3d v) {
   const double len = length(v);
   if (!(len > kExpmapShortest)) return v;
-  return v * ((len - kTwoPi) / len);
+  return v * ((len - kExpmapTwoPi) / len);
 }
 
 }  // namespace

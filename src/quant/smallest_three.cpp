@@ -8,12 +8,11 @@
 #include <cmath>
 
 #include "quant/checks.h"
+#include "quant/smallest_three_layout.h"
 #include "vela/quantize.h"
 
 namespace vela::quant {
 namespace {
-
-constexpr double kComponentLimit = kSmallestThreeLimit;
 
 int largest_component(Quatd q) {
   int largest = 0;
@@ -33,7 +32,7 @@ uint64_t encode_smallest_three(Quatd q, int bits) {
   detail::FieldPacker packer;
   packer.put(uint64_t(dropped), 2);
   for (int i = 0; i < 4; ++i)
-    if (i != dropped) packer.put(encode_snorm(q[i] / kComponentLimit, bits), bits);
+    if (i != dropped) packer.put(encode_snorm(q[i] / kSmallestThreeLimit, bits), bits);
   return packer.code();
 }
 
@@ -46,7 +45,7 @@ Quatd decode_smallest_three(uint64_t code, int bits) {
   const int dropped = int(code & 3);
   double kept[3];
   for (int k = 0; k < 3; ++k)
-    kept[k] = detail::snorm_value(uint32_t((code >> (2 + k * bits)) & mask), half) * kComponentLimit;
+    kept[k] = detail::snorm_value(uint32_t((code >> (2 + k * bits)) & mask), half) * kSmallestThreeLimit;
   const double sum_squares = kept[0] * kept[0] + kept[1] * kept[1] + kept[2] * kept[2];
   const double largest = std::sqrt(std::max(0.0, 1.0 - sum_squares));
   // Component i is kept[i] before the dropped one and kept[i − 1] after it (selects,
@@ -79,7 +78,7 @@ uint64_t encode_smallest_three_precise(Quatd q, int bits) {
       const int64_t candidate = code + d - 1;
       const bool inside = candidate >= 0 && candidate <= int64_t(mask);
       codes[c][d] = uint32_t(inside ? candidate : 0);
-      values[c][d] = inside ? decode_snorm(codes[c][d], bits) * kComponentLimit : NAN;
+      values[c][d] = inside ? decode_snorm(codes[c][d], bits) * kSmallestThreeLimit : NAN;
     }
   }
   int best[3] = {1, 1, 1};

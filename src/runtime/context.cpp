@@ -61,11 +61,11 @@ void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame
   try {
     for (size_t k = 0; k < found; ++k)
       if (s.stale_lanes[k] < s.joints) load(s.stale_lanes[k]);
+    finish();
   } catch (...) {
     s.abandon_queued();  // (what was queued stays stale, its cursors hold their keys)
     throw;
   }
-  finish();
   // The frames for which no lane is stale (padding lanes never are).
   const simd::FrameWindow w = s.kernels->frame_window(frame0, frame1, s.padded);
   fresh = FreshFrames{w.from, w.until};
@@ -258,8 +258,8 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
     for (const codec::TrackView& view : *views) taken += VectorKeyBatch::takes(view) ? 1 : 0;
     vectors = std::max(vectors, taken);
   }
-  s.rotation_keys = std::make_unique<RotationKeyBatch>(s.clip->codec, rotations);
-  s.vector_keys = std::make_unique<VectorKeyBatch>(s.clip->codec, vectors);
+  s.rotation_keys = std::make_unique<RotationKeyBatch>(rotations);
+  s.vector_keys = std::make_unique<VectorKeyBatch>(vectors);
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
 }

@@ -28,7 +28,8 @@ constexpr std::array<double, kWidestField + 1> kInverseUnormScale = [] {
     inverse[size_t(bits)] = 1.0 / double((uint64_t(1) << bits) - 1);
   return inverse;
 }();
-// 1.0 / n for segments shorter than 256 frames (the expmap codec's 1 / span).
+// 1.0 / n for segments shorter than 256 frames (the 1 / span of the expmap codec's
+// rotations and of translations and scales).
 constexpr std::array<double, 256> kInverseFrames = [] {
   std::array<double, 256> inverse{};
   inverse[0] = std::numeric_limits<double>::infinity();  // 1.0 / 0.0
@@ -115,23 +116,27 @@ void stage(simd::VectorKeys& lanes, size_t l, const Pending& p) {
   lanes.inverse_frames[l] = span < kInverseFrames.size() ? kInverseFrames[span] : 1.0 / double(span);
 }
 
-// Lane l's constants into joint j's lane of `out`, as write_rotation writes them.
+// Lane l's constants into joint j's lane of `out`, as write_rotation and write_vector
+// write them.
+template <class Lanes>
+void write_poses(const Lanes& lanes, size_t l, size_t j, RotationStore& out) {
+  for (int c = 0; c < 4; ++c) {
+    out.a[c][j] = lanes.a[c][l];
+    out.b[c][j] = lanes.b[c][l];
+  }
+}
+
 template <class Pending>
 void write(const simd::KeyframeKeys& lanes, size_t l, const Pending& p, RotationStore& out) {
-  for (int c = 0; c < 4; ++c) {
-    out.a[c][p.joint] = lanes.a[c][l];
-    out.b[c][p.joint] = lanes.b[c][l];
-  }
-  // (A validated clip's frames are below 2^24: frame1 is never kForever here.)
+  write_poses(lanes, l, p.joint, out);
+  // (A validated clip's key frames increase up to its last frame, runtime::validated_track_views:
+  // frame1 is never kForever here.)
   out.rate[p.joint] = keyframe_rate(p.view->frames[p.key], p.view->frames[p.key + 1]);
 }
 
 template <class Pending>
 void write(const simd::VelocityKeys& lanes, size_t l, const Pending& p, RotationStore& out) {
-  for (int c = 0; c < 4; ++c) {
-    out.a[c][p.joint] = lanes.a[c][l];
-    out.b[c][p.joint] = lanes.b[c][l];
-  }
+  write_poses(lanes, l, p.joint, out);
   for (int c = 0; c < 3; ++c) out.c[c][p.joint] = lanes.c[c][l];
   out.rate[p.joint] = lanes.rate[l];
 }
@@ -219,7 +224,7 @@ void KeyBatch<Segment>::flush(const simd::KernelTable& kernels, Store& out) {
   if constexpr (std::is_same_v<Segment, VectorSegment>) {
     flush_as(kernels.decode_vector_keys, out);
   } else {
-    switch (codec_) {
+    switch (pending_.front().view->codec) {  // (a clip's tracks are all of its codec)
       case Codec::keyframe:
         return flush_as(kernels.decode_keyframe_keys, out);
       case Codec::velocity:

@@ -1,11 +1,10 @@
 // Internal: the animated tracks of the velocity, expmap and keyframe codecs that a
 // refresh finds stale, gathered and decoded together in the ISA's double lanes
-// (simd::VelocityKeys, KeyframeKeys, VectorKeys: simd/key_lanes_impl.h); rotations in
-// one batch, translations and scales in another. Each track's search and bit reads
-// stay scalar (every track has its own key frames and widths); the arithmetic of its
-// key, chains of divisions and square roots, runs several tracks at a time. A random
-// seek refreshes every animated track at once: their chains then share instructions
-// instead of following each other.
+// (simd::VelocityKeys, KeyframeKeys, VectorKeys in simd/kernels.h, their kernels in
+// simd/key_lanes_impl.h); rotations in one batch, translations and scales in another. Each track's search and
+// bit reads stay scalar (every track has its own key frames and widths); the arithmetic of its key, chains of
+// divisions and square roots, runs several tracks at a time. A random seek refreshes every animated track at
+// once: their chains then share instructions instead of following each other.
 #pragma once
 
 #include <cstddef>
@@ -27,7 +26,7 @@ class KeyBatch {
  public:
   using Store = std::conditional_t<std::is_same_v<Segment, RotationSegment>, RotationStore, VectorStore>;
 
-  KeyBatch(Codec codec, size_t tracks) : codec_(codec) { pending_.reserve(tracks); }
+  explicit KeyBatch(size_t tracks) { pending_.reserve(tracks); }
 
   // Whether `view` is a track this batch decodes: animated, not velocity_chained,
   // each field of a width its decoder accepts and the kernels' tests cover (up to 24
@@ -57,7 +56,6 @@ class KeyBatch {
   template <class Lanes>
   void flush_as(void (*decode)(Lanes&), Store& out);
 
-  Codec codec_;
   std::vector<Pending> pending_;
 };
 

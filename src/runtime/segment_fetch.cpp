@@ -2,6 +2,7 @@
 
 #include <new>
 #include <optional>
+#include <span>
 #include <string>
 
 #include "codec/codecs.h"
@@ -58,6 +59,26 @@ VectorSegment chained_vector(const codec::TrackView& view, uint32_t frame, Vecto
                                        cache.chain ? *cache.chain : from_anchor);
 }
 
+// An animated track's key frames increase from 0 to the clip's last frame, as a loaded
+// file's do (io/vela_file.cpp): the segment searches (codec::segment_key, and from the
+// key before, key_holding), the batched decoders (a segment of frames below 2^24, never
+// kForever) and a SegmentTable's layout rely on it; a clip built otherwise is refused.
+void check_key_frames(const CompressedClip& clip, const codec::TrackView& view, uint32_t joint,
+                      const char* kind) {
+  if (view.header.kind != TrackKind::animated) return;
+  const std::span<const uint32_t> f = view.frames;  // (at least 2: codec::track_view)
+  const auto fail = [&](const std::string& what) {
+    throw Error("clip '" + clip.name + "': joint " + std::to_string(joint) + " " + kind + ": " + what);
+  };
+  if (f.front() != 0 || f.back() + 1 != clip.num_samples)
+    fail("key frames run from " + std::to_string(f.front()) + " to " + std::to_string(f.back()) +
+         ", not from 0 to the last frame, " + std::to_string(clip.num_samples - 1));
+  for (size_t k = 1; k < f.size(); ++k)
+    if (f[k] <= f[k - 1])
+      fail("key " + std::to_string(k) + " at frame " + std::to_string(f[k]) + " does not follow key " +
+           std::to_string(k - 1) + " at frame " + std::to_string(f[k - 1]));
+}
+
 }  // namespace
 
 TrackViews validated_track_views(const CompressedClip& clip) {
@@ -71,6 +92,9 @@ TrackViews validated_track_views(const CompressedClip& clip) {
     views.rotation.push_back(codec::track_view(clip, codec::TrackType::rotation, j));
     views.translation.push_back(codec::track_view(clip, codec::TrackType::translation, j));
     views.scale.push_back(codec::track_view(clip, codec::TrackType::scale, j));
+    check_key_frames(clip, views.rotation.back(), j, "rotation");
+    check_key_frames(clip, views.translation.back(), j, "translation");
+    check_key_frames(clip, views.scale.back(), j, "scale");
   }
   return views;
 }

@@ -236,8 +236,8 @@ void fill_rows_by_frame(TableChannel& channel, uint32_t samples) {
   }
 }
 
-// A segment begun after frame 0: where, whose, which. (A track's key frames increase,
-// check_key_frames: frame and joint are unique.)
+// A segment begun after frame 0: where, whose, which. (A track's key frames increase
+// from 0 to the last frame, runtime::validated_track_views: frame and joint are unique.)
 struct SteppedKey {
   uint32_t frame = 0, joint = 0, key = 0;
   bool operator<(const SteppedKey& o) const { return std::tie(frame, joint) < std::tie(o.frame, o.joint); }
@@ -271,34 +271,9 @@ void lay_out_in_step_order(TableChannel& channel, const std::vector<codec::Track
   channel.step_frames.push_back({int32_t(samples - 1), uint32_t(stepped.size())});
 }
 
-// The layout (rows by the frame their segment begins, the end entry at the last frame)
-// needs an animated track's key frames to increase from 0 to the clip's last frame, as
-// a loaded file's do (io/vela_file.cpp); a clip built otherwise is refused here.
-void check_key_frames(const codec::TrackView& view, uint32_t samples) {
-  if (view.header.kind != TrackKind::animated || view.frames.size() < 2) return;
-  const std::span<const uint32_t> f = view.frames;
-  if (f.front() != 0 || f.back() + 1 != samples)
-    throw Error("key frames run from " + std::to_string(f.front()) + " to " + std::to_string(f.back()) +
-                ", not from 0 to the last frame, " + std::to_string(samples - 1));
-  for (size_t k = 1; k < f.size(); ++k)
-    if (f[k] <= f[k - 1])
-      throw Error("key " + std::to_string(k) + " at frame " + std::to_string(f[k]) + " does not follow key " +
-                  std::to_string(k - 1) + " at frame " + std::to_string(f[k - 1]));
-}
-
 [[noreturn]] void fail_track(const CompressedClip& clip, size_t joint, const char* kind, const Error& e) {
   throw Error("segment table of clip '" + clip.name + "', joint " + std::to_string(joint) + " " + kind +
               ": " + e.what());
-}
-
-void check_channel(const CompressedClip& clip, const char* kind, const std::vector<codec::TrackView>& views) {
-  for (size_t j = 0; j < views.size(); ++j) {
-    try {
-      check_key_frames(views[j], clip.num_samples);
-    } catch (const Error& e) {
-      fail_track(clip, j, kind, e);
-    }
-  }
 }
 
 // Once every row is written: key_rows only for the tracks whose rows are not found by
@@ -323,7 +298,6 @@ void keep_key_rows_not_dense(TableChannel& channel, const std::vector<codec::Tra
 template <class AddTrack>
 void add_channel(TableChannel& channel, const CompressedClip& clip, const char* kind,
                  const std::vector<codec::TrackView>& views, AddTrack add_track) {
-  check_channel(clip, kind, views);
   const ChannelSize size = channel_size(views, clip.num_samples);
   if (size.rows >= TableChannel::kSearch || size.rows_by_frame >= TableChannel::kSearch)
     throw Error("segment table of clip '" + clip.name + "': more " + kind + " segments or frames than it " +
@@ -400,9 +374,6 @@ const SegmentTable::Rows& SegmentTable::rows() const {
 size_t SegmentTable::bytes_for(const CompressedClip& clip, Variant variant) {
   check_variant(clip, variant);
   const runtime::TrackViews views = runtime::validated_track_views(clip);  // throws on a malformed clip
-  check_channel(clip, "rotation", views.rotation);
-  check_channel(clip, "translation", views.translation);
-  check_channel(clip, "scale", views.scale);
   const uint32_t n = clip.num_samples;
   return table_bytes(
       {channel_size(views.rotation, n), channel_size(views.translation, n), channel_size(views.scale, n)},
