@@ -72,10 +72,11 @@ RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bin
                                 const RotationSegment* previous) {
   switch (view.header.kind) {
     case TrackKind::bind:
-      return constant_rotation_segment(normalize(bind));
+      return constant_rotation_segment(normalize(bind), view.codec);
     case TrackKind::constant:
       return constant_rotation_segment(normalize(Quatd(double(view.params[0]), double(view.params[1]),
-                                                       double(view.params[2]), double(view.params[3]))));
+                                                       double(view.params[2]), double(view.params[3]))),
+                                       view.codec);
     case TrackKind::animated:
       break;
   }

@@ -94,7 +94,7 @@ double decode_field(uint32_t code, const quant::Range& range, int bits) {
   return quant::decode_in_range(code, range, bits);
 }
 
-RotationSegment constant_rotation_segment(Quatd q) {
+RotationSegment constant_rotation_segment(Quatd q, Codec codec) {
   RotationSegment s;
   s.key = 0;
   s.frame0 = 0;
@@ -103,7 +103,7 @@ RotationSegment constant_rotation_segment(Quatd q) {
   s.q1 = q;
   s.axis = {1, 0, 0};
   s.speed = 0;
-  s.v0 = quat_log(q);
+  s.v0 = codec == Codec::expmap ? quat_log(q) : Vec3d{0, 0, 0};
   s.delta = {0, 0, 0};
   return s;
 }

@@ -62,8 +62,11 @@ FloatRange float_range(double lo, double hi);
 uint32_t encode_field(double value, const quant::Range& range, int bits);
 double decode_field(uint32_t code, const quant::Range& range, int bits);
 
-// The segment of a constant or bind value (frame1 = UINT32_MAX, no motion).
-RotationSegment constant_rotation_segment(Quatd q);
+// The segment of a constant or bind value (frame1 = UINT32_MAX, no motion) of a track
+// of `codec`: v0 = log q for the expmap codec, whose formula reads it, 0 for the
+// others (none of theirs does: a quaternion log saved on every constant track a
+// Context refreshes).
+RotationSegment constant_rotation_segment(Quatd q, Codec codec);
 VectorSegment constant_vector_segment(Vec3d v);
 
 }  // namespace vela::codec

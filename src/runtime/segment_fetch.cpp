@@ -12,7 +12,9 @@ namespace vela::runtime {
 namespace {
 
 // Constant and bind values as the codecs build them (frame1 = kForever, no motion).
-RotationSegment constant_rotation(const Quatd& q) { return codec::constant_rotation_segment(q); }
+RotationSegment constant_rotation(const Quatd& q, Codec codec) {
+  return codec::constant_rotation_segment(q, codec);
+}
 VectorSegment constant_vector(const Vec3d& v) { return codec::constant_vector_segment(v); }
 
 RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationCache& cache) {
@@ -46,7 +48,8 @@ void animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCac
   }
   if (s.frame1 == kForever) {  // (no validated clip's key: its frames are below 2^24)
     const uint32_t k = s.key;
-    s = constant_rotation(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q);  // (expmap: no pose decoded)
+    s = constant_rotation(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q,
+                          view.codec);  // (expmap: no pose decoded)
     s.key = k;
   }
 }
@@ -102,7 +105,7 @@ TrackViews validated_track_views(const CompressedClip& clip) {
 void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame, RotationCache& cache) {
   switch (view.header.kind) {
     case TrackKind::bind:
-      cache.segment = constant_rotation(bind);
+      cache.segment = constant_rotation(bind, view.codec);
       return;
     case TrackKind::constant:
       cache.segment = codec::decode_rotation(view, frame, bind, nullptr);  // (a constant segment already)

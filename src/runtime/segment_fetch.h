@@ -1,7 +1,7 @@
 // One joint's key segments, ready for the runtime: the codec's scalar decoder for
 // constant and animated tracks, the skeleton's bind pose for bind tracks, with the
-// fields a constant track leaves unset filled so that every variant's formula
-// reproduces the constant (speed 0, delta 0, v0 = log q, q1 = q).
+// fields a constant track leaves unset filled so that every formula of its codec
+// reproduces the constant (speed 0, delta 0, q1 = q; the expmap codec's v0 = log q).
 #pragma once
 
 #include <cstdint>
