@@ -34,7 +34,9 @@ TrackViews validated_track_views(const CompressedClip& clip);
 // is the next one (no search); a chained track's cursor then steps on from there
 // (runtime/chain_crossings.h, with the other tracks crossing in the same refresh)
 // instead of starting at an anchor. Without a slot a chained track is decoded from
-// its anchor every time.
+// its anchor every time. For a track decoded in a batch (runtime/key_batch.h) only
+// the segment's key, frame0 and frame1 are kept (what key_after reads; its constants
+// go straight to the lanes): nothing else of it is read.
 struct RotationCache {
   RotationSegment segment;
   std::optional<codec::RotationChainCursor>* chain = nullptr;
