@@ -337,6 +337,9 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
   const auto refresh_rotation = [&](size_t j) {
     RotationCache& cache = rotation_caches[j];
     const codec::TrackView& view = views.rotation[j];
+    if (view.header.kind != TrackKind::animated)  // (its cache is not read: nothing to keep)
+      return write_constant_rotation(rotation, clip->codec, j,
+                                     constant_rotation_value(view, bind[j].rotation));
     if (chained_animated(view)) {
       std::optional<codec::RotationChainCursor>& slot = *cache.chain;
       const uint32_t key =
@@ -360,6 +363,8 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
         [&](size_t j) {
           VectorCache& cache = caches[j];
           const codec::TrackView& view = tracks[j];
+          if (view.header.kind != TrackKind::animated)  // (its cache is not read: nothing to keep)
+            return write_constant_vector(store, j, constant_vector_value(view, bind_of(j)));
           if (VectorKeyBatch::takes(view))
             return vector_keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
           fetch_vector(view, bind_of(j), lookup_frame, cache);

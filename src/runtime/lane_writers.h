@@ -91,4 +91,39 @@ inline void write_vector(VectorStore& v, size_t j, const VectorSegment& seg) {
   }
 }
 
+// A bind or constant rotation: the lanes write_rotation fills from its constant segment
+// (codec::constant_rotation_segment: frame1 = kForever, q1 = q, speed 0, axis x; the
+// expmap codec's v0 = log q, delta 0), without building one (a fresh Context's first
+// sample writes every track's).
+inline void write_constant_rotation(RotationStore& r, Codec codec, size_t j, const Quatd& q) {
+  r.frame0[j] = 0;
+  r.frame1[j] = kNeverFrame;
+  if (codec == Codec::expmap) {
+    const Vec3d v0 = quat_log(q);
+    for (int c = 0; c < 3; ++c) {
+      r.c[c][j] = float(v0[c]);
+      r.d[c][j] = 0.0f;
+    }
+    return;
+  }
+  if (codec == Codec::keyframe) {
+    for (int c = 0; c < 4; ++c) r.a[c][j] = r.b[c][j] = float(q[c]);
+    r.rate[j] = 0.0f;
+    return;
+  }
+  write_velocity(r, j, q, {1, 0, 0}, 0.0);
+}
+
+// A bind or constant translation or scale: the lanes write_vector fills from its
+// constant segment (frame1 = kForever, no velocity), without building one (a fresh
+// Context's first sample writes every track's).
+inline void write_constant_vector(VectorStore& v, size_t j, const Vec3d& value) {
+  v.frame0[j] = 0;
+  v.frame1[j] = kNeverFrame;
+  for (int c = 0; c < 3; ++c) {
+    v.value[c][j] = float(value[c]);
+    v.velocity[c][j] = 0.0f;
+  }
+}
+
 }  // namespace vela::runtime

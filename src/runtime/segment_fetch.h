@@ -47,6 +47,19 @@ struct VectorCache {
   std::optional<codec::VectorChainCursor>* chain = nullptr;
 };
 
+// The value of a bind or constant rotation track, as fetch_rotation's segment holds it.
+inline Quatd constant_rotation_value(const codec::TrackView& view, const Quatd& bind) {
+  if (view.header.kind == TrackKind::bind) return bind;
+  return normalize(
+      Quatd(double(view.params[0]), double(view.params[1]), double(view.params[2]), double(view.params[3])));
+}
+
+// The value of a bind or constant translation or scale track.
+inline Vec3d constant_vector_value(const codec::TrackView& view, const Vec3d& bind) {
+  if (view.header.kind == TrackKind::bind) return bind;
+  return {double(view.params[0]), double(view.params[1]), double(view.params[2])};
+}
+
 // Sets cache.segment to the segment of `frame`.
 void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame, RotationCache& cache);
 void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache);
