@@ -375,8 +375,8 @@ TEST(CodecTracks, ChainedVectorTracksReachTheSourceAtEveryKey) {
 }
 
 // A constant segment holds the constant for every formula of its codec: the pose (and
-// q1 = q, speed 0) for the velocity and keyframe codecs, v0 = log q and delta 0 for
-// the expmap codec (whose log is not computed for the others).
+// q1 = q, speed 0) for the velocity, velocity_chained and keyframe codecs, v0 = log q
+// and delta 0 for the expmap codec (whose log is not computed for the others).
 TEST(CodecTracks, ConstantAndBindSegmentsAreComplete) {
   const Quatd q = normalize(Quatd(0.1, 0.2, 0.3, 0.9));
   const codec::EncodedTrack track = codec::encode_constant_rotation(q);
@@ -384,10 +384,10 @@ TEST(CodecTracks, ConstantAndBindSegmentsAreComplete) {
     const codec::TrackView view = track.view(10, codec);
     const RotationSegment s = codec::decode_rotation(view, 5, Quatd::identity(), nullptr);
     EXPECT_EQ(s.frame1, UINT32_MAX) << codec_name(codec);
-    EXPECT_EQ(s.speed, 0.0);
+    EXPECT_EQ(s.speed, 0.0) << codec_name(codec);
     EXPECT_LT(angle_between(s.q, q), 1e-6) << codec_name(codec);
     EXPECT_LT(angle_between(s.q1, q), 1e-6) << codec_name(codec);
-    EXPECT_EQ(length(s.delta), 0.0);
+    EXPECT_EQ(length(s.delta), 0.0) << codec_name(codec);
     for (const double u : {0.0, 3.5})
       EXPECT_LT(angle_between(evaluate_rotation(codec, s, u), q), 1e-6) << codec_name(codec) << " u " << u;
     if (codec == Codec::expmap) {

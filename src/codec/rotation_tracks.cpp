@@ -68,15 +68,18 @@ EncodedTrack encode_constant_rotation(Quatd q) {
 
 EncodedTrack encode_bind_track() { return {}; }
 
+Quatd constant_rotation_value(const TrackView& view) {
+  return normalize(
+      Quatd(double(view.params[0]), double(view.params[1]), double(view.params[2]), double(view.params[3])));
+}
+
 RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bind,
                                 const RotationSegment* previous) {
   switch (view.header.kind) {
     case TrackKind::bind:
       return constant_rotation_segment(normalize(bind), view.codec);
     case TrackKind::constant:
-      return constant_rotation_segment(normalize(Quatd(double(view.params[0]), double(view.params[1]),
-                                                       double(view.params[2]), double(view.params[3]))),
-                                       view.codec);
+      return constant_rotation_segment(constant_rotation_value(view), view.codec);
     case TrackKind::animated:
       break;
   }

@@ -85,7 +85,8 @@ struct Context::State {
 
   runtime::TrackViews views;  // validated once, at construction
   runtime::FreshFrames fresh_rotation, fresh_translation, fresh_scale;
-  // Per joint, what each track's last fetch left (segment, chained cursor slot), and
+  // Per joint, what each animated track's last fetch left (segment, chained cursor
+  // slot; a bind or constant track's stays blank: its lanes are written directly), and
   // the cursors of the animated velocity_chained tracks (sized once: the caches
   // point into them).
   std::vector<runtime::RotationCache> rotation_caches;

@@ -1,7 +1,9 @@
 // Internal: how a key segment becomes the values of one lane of a Context's streams
 // (the constants the kernels read). The refresh of a stale lane writes them; a
 // SegmentTable keeps them for every segment, written by these same functions, so
-// that a lane copied from a table holds bit for bit what a refresh would write.
+// that a lane copied from a table holds bit for bit what a refresh would write. (A
+// refresh writes bind and constant tracks with write_constant_*, the same values
+// without their segment: tests/test_segment_table.cpp compares the lanes.)
 // (Inline: every key crossing writes.)
 #pragma once
 

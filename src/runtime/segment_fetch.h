@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "codec/chain_cursors.h"
+#include "codec/codecs.h"
 #include "codec/track_view.h"
 #include "runtime/seek_index_tracks.h"
 #include "vela/compressed_clip.h"
@@ -27,7 +28,7 @@ struct TrackViews {
 };
 TrackViews validated_track_views(const CompressedClip& clip);
 
-// What a Context keeps of one track between calls: the last segment fetched and,
+// What a Context keeps of one animated track between calls: the last segment fetched and,
 // for an animated velocity_chained track, the slot of the cursor its decoder
 // continues from (the Context owns the slots, one per such track: most tracks are
 // constant and need none). When the next frame lies in the very next segment its key
@@ -49,9 +50,7 @@ struct VectorCache {
 
 // The value of a bind or constant rotation track, as fetch_rotation's segment holds it.
 inline Quatd constant_rotation_value(const codec::TrackView& view, const Quatd& bind) {
-  if (view.header.kind == TrackKind::bind) return bind;
-  return normalize(
-      Quatd(double(view.params[0]), double(view.params[1]), double(view.params[2]), double(view.params[3])));
+  return view.header.kind == TrackKind::bind ? bind : codec::constant_rotation_value(view);
 }
 
 // The value of a bind or constant translation or scale track.
