@@ -228,6 +228,33 @@ TEST(RuntimeContext, MalformedTracksAreRejectedAtConstruction) {
   }
 }
 
+// A bind rotation track plays the skeleton's bind quaternion normalized, as the codec's
+// decoder (through which the compressor measured the clip) and the reference play it:
+// a bind pose scaled away from unit length changes nothing.
+TEST(RuntimeContext, BindRotationsPlayNormalized) {
+  for (const Codec codec : kCodecs) {
+    CompressedClip clip = testing::compressed_synthetic(codec);
+    TrackHeader* track = last_animated_rotation(clip);  // (made a bind track: the clip has none)
+    ASSERT_NE(track, nullptr) << codec_name(codec);
+    track->kind = TrackKind::bind;
+    track->num_params = 0;
+    const size_t joint = size_t(track - clip.rotations.data());
+    const double t = 0.37 * clip.duration();
+    std::vector<Transformf> unit(clip.num_joints()), scaled(clip.num_joints());
+    for (const Isa isa : kIsas) {
+      if (!isa_supported(isa)) continue;
+      CompressedClip doubled = clip;
+      doubled.skeleton.bind_pose[joint].rotation = clip.skeleton.bind_pose[joint].rotation * 2.0;
+      Context a(clip, default_variant(codec), isa), b(doubled, default_variant(codec), isa);
+      sample(a, t, unit);
+      sample(b, t, scaled);
+      EXPECT_TRUE(same_bits(unit, scaled)) << codec_name(codec) << " " << isa_name(isa);
+      const Quatf q = scaled[joint].rotation;
+      EXPECT_NEAR(std::sqrt(double(dot(q, q))), 1.0, 1e-6) << codec_name(codec) << " " << isa_name(isa);
+    }
+  }
+}
+
 // Key frames that do not increase from 0 to the last frame (a clip built in memory; a
 // loaded file's always do) are refused when a Context is built, naming the track: the
 // segment searches and the batched decoders rely on them.

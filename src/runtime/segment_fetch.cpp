@@ -104,9 +104,7 @@ TrackViews validated_track_views(const CompressedClip& clip) {
 
 void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t frame, RotationCache& cache) {
   switch (view.header.kind) {
-    case TrackKind::bind:
-      cache.segment = constant_rotation(bind, view.codec);
-      return;
+    case TrackKind::bind:  // (as the codec's decoder plays it: normalized)
     case TrackKind::constant:
       cache.segment = codec::decode_rotation(view, frame, bind, nullptr);  // (a constant segment already)
       return;

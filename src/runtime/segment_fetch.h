@@ -48,9 +48,11 @@ struct VectorCache {
   std::optional<codec::VectorChainCursor>* chain = nullptr;
 };
 
-// The value of a bind or constant rotation track, as fetch_rotation's segment holds it.
+// The value of a bind or constant rotation track, as fetch_rotation's segment holds it
+// (and codec::decode_rotation, through which the compressor measured the clip: the
+// bind pose normalized).
 inline Quatd constant_rotation_value(const codec::TrackView& view, const Quatd& bind) {
-  return view.header.kind == TrackKind::bind ? bind : codec::constant_rotation_value(view);
+  return view.header.kind == TrackKind::bind ? normalize(bind) : codec::constant_rotation_value(view);
 }
 
 // The value of a bind or constant translation or scale track.
