@@ -273,32 +273,35 @@ void Kernels<Tag>::cross_chained_keys(ChainCrossings& crossings) {
   for (size_t i = 0; i < crossings.count; i += O::double_width) impl::cross_lanes<O>(crossings, i);
 }
 
+// Lanes [0, keys.count) of a batch of keys, double_width at a time, by `lanes(keys, i)`.
+template <class O, class Keys, class Lanes>
+inline void decode_key_lanes(Keys& keys, Lanes lanes) {
+  assert(keys.count <= kKeyLanes);
+  for (size_t i = 0; i < keys.count; i += O::double_width) lanes(keys, i);
+}
+
 template <class Tag>
 void Kernels<Tag>::decode_keyframe_keys(KeyframeKeys& keys) {
   using O = typename OpsFor<Tag>::type;
-  assert(keys.count <= kKeyLanes);
-  for (size_t i = 0; i < keys.count; i += O::double_width) impl::keyframe_lanes<O>(keys, i);
+  decode_key_lanes<O>(keys, impl::keyframe_lanes<O>);
 }
 
 template <class Tag>
 void Kernels<Tag>::decode_velocity_keys(VelocityKeys& keys) {
   using O = typename OpsFor<Tag>::type;
-  assert(keys.count <= kKeyLanes);
-  for (size_t i = 0; i < keys.count; i += O::double_width) impl::velocity_lanes<O>(keys, i);
+  decode_key_lanes<O>(keys, impl::velocity_lanes<O>);
 }
 
 template <class Tag>
 void Kernels<Tag>::decode_expmap_keys(VectorKeys& keys) {
   using O = typename OpsFor<Tag>::type;
-  assert(keys.count <= kKeyLanes);
-  for (size_t i = 0; i < keys.count; i += O::double_width) impl::vector_lanes<O, true>(keys, i);
+  decode_key_lanes<O>(keys, impl::vector_lanes<O, true>);
 }
 
 template <class Tag>
 void Kernels<Tag>::decode_vector_keys(VectorKeys& keys) {
   using O = typename OpsFor<Tag>::type;
-  assert(keys.count <= kKeyLanes);
-  for (size_t i = 0; i < keys.count; i += O::double_width) impl::vector_lanes<O, false>(keys, i);
+  decode_key_lanes<O>(keys, impl::vector_lanes<O, false>);
 }
 
 template <class Tag>
