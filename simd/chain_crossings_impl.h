@@ -81,10 +81,9 @@ inline QuatD<O> chain_step(const QuatD<O>& q, const typename O::D (&v)[3]) {
   return normalized<O>(multiply<O>(q, {v[0] * k, v[1] * k, v[2] * k, c}));
 }
 
-// Lanes [i, i + double_width) of `s`. (A step that only leads to a later key, in a
-// seek, needs no constants; skipping them, with the tracks sorted so that whole
-// batches could, measured slower on 120 Hz clips and saved 4 % on seeks: not kept.)
-template <class O>
+// Lanes [i, i + double_width) of `s`: the step, then (kConstants) the entered
+// segment's constants.
+template <class O, bool kConstants>
 inline void cross_lanes(ChainCrossings& s, size_t i) {
   using D = typename O::D;
   const QuatD<O> q = {O::load_double(s.pose[0] + i), O::load_double(s.pose[1] + i),
@@ -94,9 +93,11 @@ inline void cross_lanes(ChainCrossings& s, size_t i) {
   const QuatD<O> p = chain_step<O>(q, left);
   const D pose[4] = {p.x, p.y, p.z, p.w};
   for (int c = 0; c < 4; ++c) O::store_double(s.pose[c] + i, pose[c]);
-  // The entered key's velocity as a unit axis (x if it is zero) and an angle.
   const D v[3] = {O::load_double(s.entered[0] + i), O::load_double(s.entered[1] + i),
                   O::load_double(s.entered[2] + i)};
+  for (int c = 0; c < 3; ++c) O::store_double(s.left[c] + i, v[c]);  // the next step leaves this key
+  if constexpr (!kConstants) return;
+  // The entered key's velocity as a unit axis (x if it is zero) and an angle.
   const D angle = O::sqrt_double(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
   const D axis[3] = {O::select_positive(angle, v[0] / angle, O::splat_double(1.0)),
                      O::select_positive(angle, v[1] / angle, O::splat_double(0.0)),

@@ -82,9 +82,13 @@ using FindStaleFn = size_t (*)(const int32_t* frame0, const int32_t* frame1, siz
 struct ChainCrossings {
   static constexpr size_t kLanes = 16;
   size_t count;
+  // Whether to compute the entered segments' constants (a, b, c, rate): a step that
+  // only leads to a later key needs none (in a seek, most steps).
+  bool constants;
   // In: the pose at the key left and that key's rotation vector (radians); the
   // entered key's rotation vector and its segment's length in frames (>= 1).
-  alignas(64) double pose[4][kLanes];  // x y z w; out: the pose at the entered key
+  // Out: pose and left are the entered key's (the next step leaves it).
+  alignas(64) double pose[4][kLanes];  // x y z w
   alignas(64) double left[3][kLanes];
   alignas(64) double entered[3][kLanes];
   alignas(64) double frames[kLanes];

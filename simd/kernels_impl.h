@@ -270,7 +270,11 @@ template <class Tag>
 void Kernels<Tag>::cross_chained_keys(ChainCrossings& crossings) {
   using O = typename OpsFor<Tag>::type;
   assert(crossings.count <= ChainCrossings::kLanes);
-  for (size_t i = 0; i < crossings.count; i += O::double_width) impl::cross_lanes<O>(crossings, i);
+  if (crossings.constants) {
+    for (size_t i = 0; i < crossings.count; i += O::double_width) impl::cross_lanes<O, true>(crossings, i);
+  } else {
+    for (size_t i = 0; i < crossings.count; i += O::double_width) impl::cross_lanes<O, false>(crossings, i);
+  }
 }
 
 // Lanes [0, keys.count) of a batch of keys, double_width at a time, by `lanes(keys, i)`.

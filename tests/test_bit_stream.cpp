@@ -85,6 +85,32 @@ TEST(BitStream, EveryWidthAtEveryAlignmentNearTheEnd) {
   }
 }
 
+TEST(BitStream, UnmaskedReadsHoldTheFieldInTheirLowBits) {
+  // Every width up to 56 at every alignment of streams of 1..24 bytes: the low bits
+  // are read()'s (exact allocations: ASan sees any overread), and past the end it
+  // throws as read() does, overflowing offsets included.
+  std::mt19937_64 rng(13);
+  for (size_t size = 1; size <= 24; ++size) {
+    std::vector<uint8_t> bytes(size);
+    for (uint8_t& b : bytes) b = uint8_t(rng());
+    const ExactBuffer buffer(bytes);
+    const vq::BitReader reader(buffer.span());
+    const uint64_t total = size * 8;
+    for (uint64_t offset = 0; offset <= total + 8; ++offset) {
+      for (int bits = 0; bits <= 56; ++bits) {
+        if (offset + uint64_t(bits) <= total) {
+          ASSERT_EQ(reader.read_unmasked(offset, bits) & mask(bits), reader.read(offset, bits))
+              << "size " << size << " offset " << offset << " bits " << bits;
+        } else {
+          EXPECT_THROW(reader.read_unmasked(offset, bits), vela::Error)
+              << "size " << size << " offset " << offset;
+        }
+      }
+    }
+    EXPECT_THROW(reader.read_unmasked(~uint64_t(0) - 2, 8), vela::Error);
+  }
+}
+
 TEST(BitStream, ReadsPastTheEndThrow) {
   const std::vector<uint8_t> bytes(9, 0xFF);
   const ExactBuffer buffer(bytes);

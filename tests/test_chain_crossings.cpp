@@ -124,15 +124,27 @@ TEST(ChainCrossings, EveryIsaStepsBitForBitAsTheScalarDecoder) {
         batch->frames[l] = x[l].frames;
       }
       batch->count = count;
+      // Every other round steps only: the constants must stay as they were.
+      batch->constants = round % 2 == 0;
+      constexpr float kUntouched = -7.0f;
+      for (size_t l = 0; l < kLanes; ++l) {
+        for (int c = 0; c < 4; ++c) batch->a[c][l] = batch->b[c][l] = kUntouched;
+        for (int c = 0; c < 3; ++c) batch->c[c][l] = kUntouched;
+        batch->rate[l] = kUntouched;
+      }
       kernels.cross_chained_keys(*batch);
       for (size_t l = 0; l < count; ++l) {
         const Expected want = scalar_crossing(x[l]);
+        const auto constant = [&](float got, float wanted) {
+          return same_bits(got, batch->constants ? wanted : kUntouched);
+        };
         bool same = true;
         for (int c = 0; c < 4; ++c)
-          same = same && same_bits(batch->pose[c][l], want.pose[c]) && same_bits(batch->a[c][l], want.a[c]) &&
-                 same_bits(batch->b[c][l], want.b[c]);
-        for (int c = 0; c < 3; ++c) same = same && same_bits(batch->c[c][l], want.c[c]);
-        same = same && same_bits(batch->rate[l], want.rate);
+          same = same && same_bits(batch->pose[c][l], want.pose[c]) && constant(batch->a[c][l], want.a[c]) &&
+                 constant(batch->b[c][l], want.b[c]);
+        for (int c = 0; c < 3; ++c)
+          same = same && constant(batch->c[c][l], want.c[c]) && same_bits(batch->left[c][l], x[l].entered[c]);
+        same = same && constant(batch->rate[l], want.rate);
         if (!same && mismatches++ < 5)
           ADD_FAILURE() << isa_name(isa) << " round " << round << " lane " << l << ": pose "
                         << batch->pose[0][l] << " vs " << want.pose.x << ", e.x " << batch->b[0][l] << " vs "

@@ -93,6 +93,10 @@ class BitReader {
  public:
   explicit BitReader(std::span<const uint8_t> bytes) : bytes_(bytes) {}
   uint64_t read(uint64_t bit_offset, int bits) const;
+  // The `bits` (at most 56) at bit_offset in the low bits, the bits above them
+  // unspecified (for a caller that masks each field of a packed read anyway): one
+  // unaligned load where 8 bytes remain, else read().
+  uint64_t read_unmasked(uint64_t bit_offset, int bits) const;
 
  private:
   [[noreturn]] void fail_read(uint64_t bit_offset, int bits) const;  // throws vela::Error
@@ -121,6 +125,18 @@ inline uint64_t BitReader::read(uint64_t bit_offset, int bits) const {
     value = read_tail(first, shift);
   }
   return bits == 64 ? value : value & ((uint64_t(1) << bits) - 1);
+}
+
+inline uint64_t BitReader::read_unmasked(uint64_t bit_offset, int bits) const {
+  const uint64_t first = bit_offset >> 3;
+  // (bits + the shift ≤ 63: the 8 bytes at `first` hold them all.)
+  if (bits <= 56 && first < bytes_.size() && bytes_.size() - first >= 8) [[likely]] {
+    uint64_t value;
+    std::memcpy(&value, bytes_.data() + first, sizeof value);
+    if constexpr (std::endian::native == std::endian::big) value = __builtin_bswap64(value);
+    return value >> (bit_offset & 7);
+  }
+  return read(bit_offset, bits);
 }
 
 }  // namespace vela::quant

@@ -271,6 +271,7 @@ void Reader::start_block() {
   if (block_ >= l_.blocks)
     throw Error("decode: velocity-chained track: key " + std::to_string(key_) + " has no block");
   widths_ = read_widths(in_, block_at_);
+  step_ = block_step(l_.step, widths_.coarsening);
   at_ = block_at_ + uint64_t(widths_.header_bits());
   block_first_ = block_ * kChainedBlockKeys;
   block_end_ = block_end();

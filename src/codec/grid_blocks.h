@@ -115,7 +115,7 @@ class Reader {
   // Where the block of the last value next() returned starts.
   uint64_t block_at() const { return block_at_; }
   // The grid step of the block of the last value next() returned.
-  double step() const { return block_step(l_.step, widths_.coarsening); }
+  double step() const { return step_; }
   // The value of key() on its block's grid (then moves to the next key).
   Vector next();
   // Moves to `key` (after the anchor, in its span), the key before which had the
@@ -145,6 +145,7 @@ class Reader {
   uint32_t block_first_ = 0, block_end_ = 0;  // the block's keys: [block_first_, block_end_)
   uint64_t block_at_ = 0, at_ = 0;
   BlockWidths widths_;
+  double step_ = 0;                      // block_step(l_.step, widths_.coarsening)
   Fields first_fields_, change_fields_;  // of the block's first key and of the others
   Vector current_;
 };
@@ -157,7 +158,7 @@ inline Vector Reader::next() {
   const Fields& f = first ? first_fields_ : change_fields_;
   if (f.total > 56) [[unlikely]]
     return next_wide(f, absolute);
-  const uint64_t packed = in_.read(at_, f.total);  // the three fields at once
+  const uint64_t packed = in_.read_unmasked(at_, f.total);  // the three fields at once
   int64_t values[3];
   for (int c = 0; c < 3; ++c) values[c] = int64_t((packed >> f.shift[c]) & f.mask[c]) - f.bias[c];
   for (int c = 0; c < 3; ++c) current_.n[c] = absolute ? values[c] : current_.n[c] + values[c];

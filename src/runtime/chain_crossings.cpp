@@ -10,8 +10,6 @@ namespace vela::runtime {
 
 namespace {
 
-constexpr size_t kLanes = simd::ChainCrossings::kLanes;
-
 // Lane l's segment, as the scalar write_chained_rotation would write it.
 void write_segment(const simd::ChainCrossings& lanes, size_t l, const codec::TrackView& view, uint32_t key,
                    size_t joint, RotationStore& out) {
@@ -46,25 +44,67 @@ void ChainCrossingBatch::restart(const codec::TrackView& view,
   }
 }
 
-size_t ChainCrossingBatch::stage(simd::ChainCrossings& lanes, size_t begin, size_t n,
-                                 std::exception_ptr* error) {
-  for (size_t l = 0; l < n; ++l) {
-    const Pending& p = pending_[begin + l];
-    codec::RotationChainCursor& c = **p.slot;
-    for (int i = 0; i < 4; ++i) lanes.pose[i][l] = c.pose[i];
-    for (int i = 0; i < 3; ++i) lanes.left[i][l] = c.vector[i];
+void ChainCrossingBatch::load(simd::ChainCrossings& lanes, size_t l, const Pending& track) {
+  lane_[l] = track;
+  const codec::RotationChainCursor& c = **track.slot;
+  for (int i = 0; i < 4; ++i) lanes.pose[i][l] = c.pose[i];
+  for (int i = 0; i < 3; ++i) lanes.left[i][l] = c.vector[i];
+  lanes.frames[l] = 1.0;  // (until its last step: only that step's constants are written)
+}
+
+void ChainCrossingBatch::read_velocities(simd::ChainCrossings& lanes, size_t busy, size_t* failed) {
+  lanes.constants = false;
+  for (size_t l = 0; l < busy; ++l) {
+    codec::RotationChainCursor& c = **lane_[l].slot;
     try {
       codec::read_next_velocity(c);
     } catch (...) {
-      p.slot->reset();
-      *error = std::current_exception();
-      return l;
+      *failed = l;
+      throw;
     }
     for (int i = 0; i < 3; ++i) lanes.entered[i][l] = c.vector[i];
-    const uint32_t frame0 = p.view->frames[c.key], frame1 = p.view->frames[c.key + 1];
-    lanes.frames[l] = codec::segment_frames(frame0, frame1);
+    if (lane_[l].steps == 1) {
+      lanes.frames[l] = codec::segment_frames(lane_[l].view->frames[c.key], lane_[l].view->frames[c.key + 1]);
+      lanes.constants = true;
+    }
   }
-  return n;
+}
+
+void ChainCrossingBatch::keep_pose(const simd::ChainCrossings& lanes, size_t l) {
+  codec::RotationChainCursor& c = **lane_[l].slot;
+  c.pose = Quatd(lanes.pose[0][l], lanes.pose[1][l], lanes.pose[2][l], lanes.pose[3][l]);
+}
+
+size_t ChainCrossingBatch::finish_round(simd::ChainCrossings& lanes, size_t busy, RotationStore& out,
+                                        size_t& next) {
+  bool emptied = false;
+  for (size_t l = 0; l < busy; ++l) {
+    Pending& p = lane_[l];
+    if (--p.steps > 0) continue;
+    keep_pose(lanes, l);
+    write_segment(lanes, l, *p.view, (*p.slot)->key, p.joint, out);
+    if (next < pending_.size()) {
+      load(lanes, l, pending_[next++]);
+    } else {
+      p.slot = nullptr;
+      emptied = true;
+    }
+  }
+  return emptied ? pack(lanes, busy) : busy;
+}
+
+size_t ChainCrossingBatch::pack(simd::ChainCrossings& lanes, size_t busy) {
+  size_t kept = 0;
+  for (size_t l = 0; l < busy; ++l) {
+    if (!lane_[l].slot) continue;
+    if (l != kept) {
+      for (int i = 0; i < 4; ++i) lanes.pose[i][kept] = lanes.pose[i][l];
+      for (int i = 0; i < 3; ++i) lanes.left[i][kept] = lanes.left[i][l];
+      lane_[kept] = lane_[l];
+    }
+    ++kept;
+  }
+  return kept;
 }
 
 void ChainCrossingBatch::flush(const simd::KernelTable& kernels, RotationStore& out) {
@@ -72,30 +112,41 @@ void ChainCrossingBatch::flush(const simd::KernelTable& kernels, RotationStore& 
   // lanes the kernel computes past `count` (whole double vectors) hold what an
   // earlier step left or zeros, finite either way, as the kernel needs.
   static thread_local simd::ChainCrossings lanes{};
-  while (!pending_.empty()) {
-    // One step for every pending track, kLanes at a time; the finished ones leave.
-    size_t kept = 0;
-    for (size_t begin = 0; begin < pending_.size(); begin += kLanes) {
-      const size_t n = std::min(kLanes, pending_.size() - begin);
-      std::exception_ptr error;
-      lanes.count = stage(lanes, begin, n, &error);
-      if (lanes.count > 0) kernels.cross_chained_keys(lanes);
-      for (size_t l = 0; l < lanes.count; ++l) {
-        Pending p = pending_[begin + l];
-        codec::RotationChainCursor& c = **p.slot;
-        c.pose = Quatd(lanes.pose[0][l], lanes.pose[1][l], lanes.pose[2][l], lanes.pose[3][l]);
-        if (--p.steps == 0)
-          write_segment(lanes, l, *p.view, c.key, p.joint, out);
-        else
-          pending_[kept++] = p;  // (kept <= begin + l: nothing unread is overwritten)
-      }
-      if (error) {
-        abandon();
-        std::rethrow_exception(error);
-      }
+  size_t next = 0, busy = 0;
+  while (busy < kLanes && next < pending_.size()) load(lanes, busy++, pending_[next++]);
+  // Each round steps every busy lane's track once; a lane whose track is done takes
+  // the next queued one, or is packed away. A track's pose stays in its lane (the
+  // kernel's output is the next step's input) until its last step.
+  while (busy > 0) {
+    size_t failed = 0;
+    try {
+      read_velocities(lanes, busy, &failed);
+    } catch (...) {
+      abandon_after(lanes, failed, kernels, out);
+      throw;
     }
-    pending_.resize(kept);
+    lanes.count = busy;
+    kernels.cross_chained_keys(lanes);
+    busy = finish_round(lanes, busy, out, next);
   }
+  pending_.clear();
+}
+
+void ChainCrossingBatch::abandon_after(simd::ChainCrossings& lanes, size_t failed,
+                                       const simd::KernelTable& kernels, RotationStore& out) {
+  (*lane_[failed].slot).reset();
+  // The lanes after the failed one have not read this round: their cursors stand at
+  // the key they entered last round, whose pose is in the lane.
+  for (size_t l = failed + 1; l < kLanes && lane_[l].slot; ++l) keep_pose(lanes, l);
+  // The ones before it have read: their step is taken (and written if it was their last).
+  if (failed > 0) {
+    lanes.count = failed;
+    kernels.cross_chained_keys(lanes);
+    for (size_t l = 0; l < failed; ++l) keep_pose(lanes, l);
+    size_t no_more = pending_.size();
+    finish_round(lanes, failed, out, no_more);
+  }
+  abandon();
 }
 
 }  // namespace vela::runtime

@@ -6,9 +6,13 @@
 // takes one step per crossing (two on a 120 Hz clip played at 60 Hz); a seek starts
 // each track at the anchor before its key and steps all of them together, so their
 // chains, each waiting on its previous step, overlap instead of running one after
-// the other.
+// the other. A track keeps its lane from its first step to its last (its pose is the
+// kernel's output and next input, nothing is copied in between), then the next
+// queued track takes the lane; the entered segment's constants are computed only in
+// rounds where some track takes its last step (in a seek, a few of them).
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <exception>
@@ -59,11 +63,30 @@ class ChainCrossingBatch {
     size_t joint;
     uint32_t steps;  // still to take
   };
-  // One step for the lanes pending_[begin, begin + n); returns how many were staged
-  // (fewer than n if one throws: *error is set then).
-  size_t stage(simd::ChainCrossings& lanes, size_t begin, size_t n, std::exception_ptr* error);
+  static constexpr size_t kLanes = simd::ChainCrossings::kLanes;
+
+  // Lane l takes the queued `track`: its cursor's pose and velocity.
+  void load(simd::ChainCrossings& lanes, size_t l, const Pending& track);
+  // The track of each lane [0, busy) reads its next key's velocity. If a read throws,
+  // *failed is its lane.
+  void read_velocities(simd::ChainCrossings& lanes, size_t busy, size_t* failed);
+  // After a step of lanes [0, busy): a lane whose track took its last step writes its
+  // segment and its cursor's pose, and takes the next queued track (pending_[next++])
+  // if any. Returns how many lanes are still busy, packed at the front.
+  size_t finish_round(simd::ChainCrossings& lanes, size_t busy, RotationStore& out, size_t& next);
+  // Moves the busy lanes of [0, busy) to the front (a track's pose and velocity go
+  // with it); returns how many.
+  size_t pack(simd::ChainCrossings& lanes, size_t busy);
+  // Lane l's pose into its track's cursor.
+  void keep_pose(const simd::ChainCrossings& lanes, size_t l);
+  // After lane `failed`'s read threw: every other cursor keeps the key and pose it
+  // holds (the lanes before it finish their step), its own is dropped, the queue is
+  // emptied.
+  void abandon_after(simd::ChainCrossings& lanes, size_t failed, const simd::KernelTable& kernels,
+                     RotationStore& out);
 
   std::vector<Pending> pending_;
+  std::array<Pending, kLanes> lane_{};  // each lane's track (slot null: none), steps left
 };
 
 // (Inline: sequential playback adds every crossing.)
