@@ -86,7 +86,7 @@ TEST(BitStream, EveryWidthAtEveryAlignmentNearTheEnd) {
 }
 
 TEST(BitStream, UnmaskedReadsHoldTheFieldInTheirLowBits) {
-  // Every width up to 56 at every alignment of streams of 1..24 bytes: the low bits
+  // Every width at every alignment of streams of 1..24 bytes: the low bits
   // are read()'s (exact allocations: ASan sees any overread), and past the end it
   // throws as read() does, overflowing offsets included.
   std::mt19937_64 rng(13);
@@ -97,7 +97,7 @@ TEST(BitStream, UnmaskedReadsHoldTheFieldInTheirLowBits) {
     const vq::BitReader reader(buffer.span());
     const uint64_t total = size * 8;
     for (uint64_t offset = 0; offset <= total + 8; ++offset) {
-      for (int bits = 0; bits <= 56; ++bits) {
+      for (int bits = 0; bits <= 64; ++bits) {
         if (offset + uint64_t(bits) <= total) {
           ASSERT_EQ(reader.read_unmasked(offset, bits) & mask(bits), reader.read(offset, bits))
               << "size " << size << " offset " << offset << " bits " << bits;

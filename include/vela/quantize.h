@@ -93,9 +93,9 @@ class BitReader {
  public:
   explicit BitReader(std::span<const uint8_t> bytes) : bytes_(bytes) {}
   uint64_t read(uint64_t bit_offset, int bits) const;
-  // The `bits` (at most 56) at bit_offset in the low bits, the bits above them
-  // unspecified (for a caller that masks each field of a packed read anyway): one
-  // unaligned load where 8 bytes remain, else read().
+  // The `bits` at bit_offset in the low bits, the bits above them unspecified (for a
+  // caller that masks each field of a packed read anyway): up to 56 bits, one
+  // unaligned load where 8 bytes remain; otherwise read() (which throws as it does).
   uint64_t read_unmasked(uint64_t bit_offset, int bits) const;
 
  private:

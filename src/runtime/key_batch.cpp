@@ -40,7 +40,7 @@ constexpr std::array<double, 256> kInverseFrames = [] {
 bool within(int bits, int lo, int hi) { return bits >= lo && bits <= hi; }
 
 // A smallest-three code's fields (LSB first: the dropped index, then the kept
-// components in index order) into lane l.
+// components in index order) into lane l; the bits above them are ignored.
 void stage_smallest_three(simd::SmallestThreeLanes& lanes, size_t l, uint64_t code, int bits) {
   const uint64_t mask = (uint64_t(1) << bits) - 1;
   lanes.dropped[l] = double(code & 3);
@@ -69,8 +69,8 @@ void stage(simd::KeyframeKeys& lanes, size_t l, const Pending& p) {
   const int bits = view.header.bits[0];
   const quant::BitReader in = view.reader();
   const uint64_t offset = key_offset(view, p.key);
-  stage_smallest_three(lanes.pose[0], l, in.read(offset, 2 + 3 * bits), bits);
-  stage_smallest_three(lanes.pose[1], l, in.read(offset + view.header.key_bits, 2 + 3 * bits), bits);
+  stage_smallest_three(lanes.pose[0], l, in.read_unmasked(offset, 2 + 3 * bits), bits);
+  stage_smallest_three(lanes.pose[1], l, in.read_unmasked(offset + view.header.key_bits, 2 + 3 * bits), bits);
 }
 
 // As codec::decode_velocity_key reads the key: pose, axis u and v, angle.
@@ -81,7 +81,7 @@ void stage(simd::VelocityKeys& lanes, size_t l, const Pending& p) {
             angle_bits = view.header.bits[2];
   const quant::BitReader in = view.reader();
   uint64_t offset = key_offset(view, p.key);
-  stage_smallest_three(lanes.pose, l, in.read(offset, 2 + 3 * pose_bits), pose_bits);
+  stage_smallest_three(lanes.pose, l, in.read_unmasked(offset, 2 + 3 * pose_bits), pose_bits);
   offset += 2 + 3 * pose_bits;
   for (int k = 0; k < 2; ++k) lanes.axis[k][l] = double(uint32_t(in.read(offset + k * axis_bits, axis_bits)));
   lanes.axis_half[l] = quant::detail::snorm_half_range(axis_bits);
