@@ -110,14 +110,19 @@ using ChainCrossFn = void (*)(ChainCrossings& crossings);
 // animated track: the divisions and square roots of many keys then share each instruction, and no lane waits
 // on a branch. Structure of arrays, 64-byte aligned; a kernel computes lanes [0, count) rounded up to the
 // ISA's double width (lanes past `count` are computed too, whatever they hold, and ignored). Left
-// uninitialized: callers fill what they use. A field's code is given as a double, with its scale (a snorm's
-// half range 2^(bits-1) - 1, a unorm's 2^bits - 1) and the scale's inverse rounded to nearest.
+// uninitialized: callers fill what they use. A key's fields are given packed as read (the kernel takes them
+// apart by integer shifts, each lane by its own widths), each field's scale (a snorm's half range
+// 2^(bits-1) - 1, a unorm's 2^bits - 1) and the scale's inverse rounded to nearest.
 inline constexpr size_t kKeyLanes = 16;
 
-// Smallest three: the three kept fields' codes and the dropped component's index (0-3).
+// Smallest three: the code as read (LSB first: the dropped component's index in 2
+// bits, then the three kept fields of `bits` each; bits above them ignored) and the
+// kept fields' width (2-20), half range and its inverse. (The kernel takes the
+// fields apart: integer shifts of the whole vector instead of ten scalar operations
+// for each key.)
 struct SmallestThreeLanes {
-  alignas(64) double kept[3][kKeyLanes];
-  alignas(64) double dropped[kKeyLanes];
+  alignas(64) uint64_t code[kKeyLanes];
+  alignas(64) uint64_t bits[kKeyLanes];
   alignas(64) double half[kKeyLanes];
   alignas(64) double inverse_half[kKeyLanes];
 };
@@ -140,10 +145,13 @@ struct VelocityKeys {
   static constexpr size_t kLanes = kKeyLanes;
   size_t count;
   SmallestThreeLanes pose;
-  alignas(64) double axis[2][kLanes];
+  // The axis codes u, v and the angle's, LSB first (bits above them ignored), and
+  // their widths (at most 64 together).
+  alignas(64) uint64_t axis_angle[kLanes];
+  alignas(64) uint64_t axis_bits[kLanes];
+  alignas(64) uint64_t angle_bits[kLanes];
   alignas(64) double axis_half[kLanes];
   alignas(64) double axis_inverse_half[kLanes];
-  alignas(64) double angle[kLanes];
   alignas(64) double angle_scale[kLanes];
   alignas(64) double angle_inverse_scale[kLanes];
   alignas(64) double angle_extent[kLanes];
@@ -164,7 +172,10 @@ struct VelocityKeys {
 struct VectorKeys {
   static constexpr size_t kLanes = kKeyLanes;
   size_t count;
-  alignas(64) double code[2][3][kLanes];
+  // Each key's three codes, LSB first (bits above them ignored), and their widths (at
+  // most 64 together).
+  alignas(64) uint64_t code[2][kLanes];
+  alignas(64) uint64_t bits[3][kLanes];
   alignas(64) double scale[3][kLanes];
   alignas(64) double inverse_scale[3][kLanes];
   alignas(64) double min[3][kLanes];

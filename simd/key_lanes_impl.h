@@ -84,14 +84,14 @@ inline QuatD<O> smallest_three_lanes(const SmallestThreeLanes& in, size_t i) {
   using D = typename O::D;
   const D half = O::load_double(in.half + i), inverse_half = O::load_double(in.inverse_half + i);
   const D limit = O::splat_double(quant::kSmallestThreeLimit);
+  const D dropped = O::low_field(in.code + i, 2);
   D kept[3];
-  for (int k = 0; k < 3; ++k)
-    kept[k] = snorm_lanes<O>(O::load_double(in.kept[k] + i), half, inverse_half) * limit;
+  O::unpack_fields(in.code + i, 2, {in.bits + i, in.bits + i, in.bits + i}, kept);
+  for (int k = 0; k < 3; ++k) kept[k] = snorm_lanes<O>(kept[k], half, inverse_half) * limit;
   const D zero = O::splat_double(0.0), one = O::splat_double(1.0);
   const D largest =
       O::sqrt_double(max_of<O>(zero, one - (kept[0] * kept[0] + kept[1] * kept[1] + kept[2] * kept[2])));
   // Component i is kept[i] before the dropped one, kept[i − 1] after it.
-  const D dropped = O::load_double(in.dropped + i);
   const auto at = [&](double index, const D& is, const D& otherwise) {
     return O::select_equal_double(dropped, index, is, otherwise);
   };
@@ -101,12 +101,13 @@ inline QuatD<O> smallest_three_lanes(const SmallestThreeLanes& in, size_t i) {
 
 // quant::decode_octahedral (from_square, then normalize) of codes u, v.
 template <class O>
-inline Vec3D<O> octahedral_lanes(const VelocityKeys& keys, size_t i) {
+inline Vec3D<O> octahedral_lanes(const VelocityKeys& keys, size_t i, const typename O::D& u,
+                                 const typename O::D& v) {
   using D = typename O::D;
   const D half = O::load_double(keys.axis_half + i),
           inverse_half = O::load_double(keys.axis_inverse_half + i);
-  const D sx = snorm_lanes<O>(O::load_double(keys.axis[0] + i), half, inverse_half);
-  const D sy = snorm_lanes<O>(O::load_double(keys.axis[1] + i), half, inverse_half);
+  const D sx = snorm_lanes<O>(u, half, inverse_half);
+  const D sy = snorm_lanes<O>(v, half, inverse_half);
   const D zero = O::splat_double(0.0), one = O::splat_double(1.0);
   const D z = one - O::abs_double(sx) - O::abs_double(sy);
   const D t = max_of<O>(negated<O>(z), zero);
@@ -137,9 +138,12 @@ template <class O>
 inline void velocity_lanes(VelocityKeys& keys, size_t i) {
   using D = typename O::D;
   const QuatD<O> q = smallest_three_lanes<O>(keys.pose, i);
-  const Vec3D<O> axis = octahedral_lanes<O>(keys, i);
+  D codes[3];  // u, v, angle
+  O::unpack_fields(keys.axis_angle + i, 0, {keys.axis_bits + i, keys.axis_bits + i, keys.angle_bits + i},
+                   codes);
+  const Vec3D<O> axis = octahedral_lanes<O>(keys, i, codes[0], codes[1]);
   const D zero = O::splat_double(0.0);
-  const D angle = field_lanes<O>(O::load_double(keys.angle + i), O::load_double(keys.angle_scale + i),
+  const D angle = field_lanes<O>(codes[2], O::load_double(keys.angle_scale + i),
                                  O::load_double(keys.angle_inverse_scale + i), zero,
                                  O::load_double(keys.angle_extent + i));
   const D speed = angle / O::load_double(keys.frames + i);
@@ -190,10 +194,11 @@ inline void vector_lanes(VectorKeys& keys, size_t i) {
   Vec3D<O> ends[2];
   for (int which = 0; which < 2; ++which) {
     D v[3];
+    O::unpack_fields(keys.code[which] + i, 0, {keys.bits[0] + i, keys.bits[1] + i, keys.bits[2] + i}, v);
     for (int c = 0; c < 3; ++c)
-      v[c] = field_lanes<O>(O::load_double(keys.code[which][c] + i), O::load_double(keys.scale[c] + i),
-                            O::load_double(keys.inverse_scale[c] + i), O::load_double(keys.min[c] + i),
-                            O::load_double(keys.extent[c] + i));
+      v[c] =
+          field_lanes<O>(v[c], O::load_double(keys.scale[c] + i), O::load_double(keys.inverse_scale[c] + i),
+                         O::load_double(keys.min[c] + i), O::load_double(keys.extent[c] + i));
     ends[which] = {v[0], v[1], v[2]};
   }
   Vec3D<O> a = ends[0], b = ends[1];

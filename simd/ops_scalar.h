@@ -47,6 +47,15 @@ struct ScalarOps {
     return x == value ? if_equal : otherwise;
   }
   static void store_as_float(float* p, D v) { *p = float(v); }
+  template <size_t N>
+  static void unpack_fields(const uint64_t* code, uint64_t first, const uint64_t* const (&width)[N],
+                            D (&out)[N]) {
+    for (size_t k = 0; k < N; ++k) {
+      out[k] = D((*code >> first) & ((uint64_t(1) << *width[k]) - 1));
+      first += *width[k];
+    }
+  }
+  static D low_field(const uint64_t* code, int bits) { return D(*code & ((uint64_t(1) << bits) - 1)); }
   static F fma(F a, F b, F c) { return a * b + c; }
   static F sqrt(F x) { return std::sqrt(x); }
   static F max(F a, F b) { return a > b ? a : b; }

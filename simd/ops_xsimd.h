@@ -135,6 +135,76 @@ struct XsimdOps {
     if constexpr (double_width == 2) _mm_storel_pi(reinterpret_cast<__m64*>(p), _mm_cvtpd_ps(v));
   }
 
+#if defined(__AVX2__)
+  // Integers u < 2^52 as doubles (AVX2 has no 64-bit conversion): u's bits under
+  // 2^52's exponent are the double 2^52 + u, exactly; less 2^52.
+  static __m256d small_to_double(__m256i u) {
+    const __m256i exponent = _mm256_set1_epi64x(0x4330000000000000);
+    return _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(u, exponent)), _mm256_castsi256_pd(exponent));
+  }
+#endif
+  // Bit fields of packed codes, lanes [i, i + double_width) (arrays 64-byte aligned at
+  // i): N consecutive fields of each lane's code from bit `first` on, field k
+  // width[k] bits wide in that lane: out[k] = double(field k), exactly (widths up to
+  // 24, every field inside the code's 64 bits). Integer shifts by each lane's own
+  // count on AVX2 and AVX-512; lane by lane otherwise (SSE has no such shift).
+  template <size_t N>
+  static void unpack_fields(const uint64_t* code, uint64_t first, const uint64_t* const (&width)[N],
+                            D (&out)[N]) {
+#if defined(__AVX512F__)
+    if constexpr (double_width == 8) {
+      const __m512i c = _mm512_load_si512(code), one = _mm512_set1_epi64(1);
+      __m512i shift = _mm512_set1_epi64(int64_t(first));
+      for (size_t k = 0; k < N; ++k) {
+        const __m512i w = _mm512_load_si512(width[k]);
+        const __m512i mask = _mm512_sub_epi64(_mm512_sllv_epi64(one, w), one);
+        out[k] = _mm512_cvtepu64_pd(_mm512_and_si512(_mm512_srlv_epi64(c, shift), mask));
+        shift = _mm512_add_epi64(shift, w);
+      }
+      return;
+    }
+#endif
+#if defined(__AVX2__)
+    if constexpr (double_width == 4) {
+      const __m256i c = _mm256_load_si256(reinterpret_cast<const __m256i*>(code)),
+                    one = _mm256_set1_epi64x(1);
+      __m256i shift = _mm256_set1_epi64x(int64_t(first));
+      for (size_t k = 0; k < N; ++k) {
+        const __m256i w = _mm256_load_si256(reinterpret_cast<const __m256i*>(width[k]));
+        const __m256i mask = _mm256_sub_epi64(_mm256_sllv_epi64(one, w), one);
+        out[k] = small_to_double(_mm256_and_si256(_mm256_srlv_epi64(c, shift), mask));
+        shift = _mm256_add_epi64(shift, w);
+      }
+      return;
+    }
+#endif
+    alignas(64) double lanes[N][double_width];
+    for (size_t l = 0; l < double_width; ++l) {
+      uint64_t shift = first;
+      for (size_t k = 0; k < N; ++k) {
+        lanes[k][l] = double((code[l] >> shift) & ((uint64_t(1) << width[k][l]) - 1));
+        shift += width[k][l];
+      }
+    }
+    for (size_t k = 0; k < N; ++k) out[k] = D::load_aligned(lanes[k]);
+  }
+  // double(code & (2^bits − 1)) of lanes [i, i + double_width), one width for all.
+  static D low_field(const uint64_t* code, int bits) {
+    const uint64_t mask = (uint64_t(1) << bits) - 1;
+#if defined(__AVX512F__)
+    if constexpr (double_width == 8)
+      return _mm512_cvtepu64_pd(_mm512_and_si512(_mm512_load_si512(code), _mm512_set1_epi64(int64_t(mask))));
+#endif
+#if defined(__AVX2__)
+    if constexpr (double_width == 4)
+      return small_to_double(_mm256_and_si256(_mm256_load_si256(reinterpret_cast<const __m256i*>(code)),
+                                              _mm256_set1_epi64x(int64_t(mask))));
+#endif
+    alignas(64) double lanes[double_width];
+    for (size_t l = 0; l < double_width; ++l) lanes[l] = double(code[l] & mask);
+    return D::load_aligned(lanes);
+  }
+
   // a·b + c, fused where the ISA has it (xsimd 8.1's avx512 fma is not fused
   // under -ffp-contract=off, so the intrinsics are called directly).
   static F fma(const F& a, const F& b, const F& c) {

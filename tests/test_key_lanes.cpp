@@ -193,13 +193,21 @@ std::vector<std::array<uint8_t, 3>> widths_of(Codec codec) {
   for (int w = 0; w <= 24; ++w) {
     const uint8_t b = uint8_t(w);
     if (codec == Codec::keyframe && w >= 2 && w <= 20) widths.push_back({b, 0, 0});
-    if (codec == Codec::velocity && w >= 2)
-      widths.push_back({uint8_t(std::min(w, 20)), uint8_t(std::max(w, 4)), b});
+    if (codec == Codec::velocity && w >= 2)  // (axis and angle at most 64 bits together)
+      widths.push_back({uint8_t(std::min(w, 20)), uint8_t(std::max(w, 4)), uint8_t(std::min(w, 64 - 2 * w))});
     if (codec == Codec::expmap) widths.push_back({b, uint8_t(24 - w), uint8_t((w * 7) % 25)});
   }
   if (codec == Codec::velocity) {
     widths.push_back({12, 16, 0});  // (no angle bits: angle 0)
     widths.push_back({12, 16, 1});
+    widths.push_back({20, 20, 20});  // axis and angle read at once: more than 56 bits,
+    widths.push_back({20, 24, 16});  // up to 64
+    widths.push_back({12, 20, 24});
+  }
+  if (codec == Codec::expmap) {  // a key's fields read at once: more than 56 bits, up to 64
+    widths.push_back({20, 20, 20});
+    widths.push_back({24, 24, 16});
+    widths.push_back({24, 9, 24});
   }
   return widths;
 }
@@ -236,7 +244,8 @@ TEST(KeyLanes, EveryIsaDecodesEveryCodecsKeysAsTheScalarDecoders) {
 }
 
 // A track with a field wider than the kernels' tests cover, or narrower than its
-// decoder accepts, or without its params, is left to the scalar decoder (which
+// decoder accepts, or keys whose fields take more than 64 bits, or without its
+// params, is left to the scalar decoder (which
 // reports what it does not accept); so is every velocity_chained or unanimated track.
 TEST(KeyLanes, TracksOutsideTheTestedWidthsAreNotBatched) {
   std::mt19937 rng(5);
@@ -259,8 +268,16 @@ TEST(KeyLanes, TracksOutsideTheTestedWidthsAreNotBatched) {
   EXPECT_FALSE(taken(velocity, [](Track& t) { t.params.clear(); }).first);
   EXPECT_FALSE(taken(keyframe, [](Track& t) { t.header.bits[0] = 21; }).first);
   EXPECT_FALSE(taken(keyframe, [](Track& t) { t.header.kind = TrackKind::constant; }).first);
-  const std::pair<bool, bool> none{false, false};
+  EXPECT_TRUE(taken(velocity, [](Track& t) { t.header.bits[1] = 24, t.header.bits[2] = 16; }).first);
+  EXPECT_FALSE(taken(velocity, [](Track& t) { t.header.bits[1] = 24, t.header.bits[2] = 17; }).first);
+  const std::pair<bool, bool> none{false, false}, both{true, true};
   EXPECT_EQ(taken(expmap, [](Track& t) { t.header.bits[2] = 25; }), none);
+  EXPECT_EQ(
+      taken(expmap, [](Track& t) { t.header.bits[0] = 24, t.header.bits[1] = 24, t.header.bits[2] = 16; }),
+      both);  // 64 bits a key
+  EXPECT_EQ(
+      taken(expmap, [](Track& t) { t.header.bits[0] = 24, t.header.bits[1] = 24, t.header.bits[2] = 17; }),
+      none);
   EXPECT_EQ(taken(expmap, [](Track& t) { t.params.resize(5); }), none);
   EXPECT_EQ(taken(expmap, [](Track& t) { t.codec = Codec::velocity_chained; }), none);
 }

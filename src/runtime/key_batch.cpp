@@ -39,21 +39,19 @@ constexpr std::array<double, 256> kInverseFrames = [] {
 
 bool within(int bits, int lo, int hi) { return bits >= lo && bits <= hi; }
 
-// A smallest-three code's fields (LSB first: the dropped index, then the kept
-// components in index order) into lane l; the bits above them are ignored.
+// A smallest-three code (its fields LSB first: the dropped index, then the kept
+// components in index order; the bits above them are ignored) into lane l.
 void stage_smallest_three(simd::SmallestThreeLanes& lanes, size_t l, uint64_t code, int bits) {
-  const uint64_t mask = (uint64_t(1) << bits) - 1;
-  lanes.dropped[l] = double(code & 3);
-  for (int k = 0; k < 3; ++k) lanes.kept[k][l] = double(uint32_t((code >> (2 + k * bits)) & mask));
+  lanes.code[l] = code;
+  lanes.bits[l] = uint64_t(bits);
   lanes.half[l] = quant::detail::snorm_half_range(bits);
   lanes.inverse_half[l] = kInverseHalfRange[size_t(bits)];
 }
 
-// A unorm field's code, scale and inverse (a 0-bit field: code 0, scale 1, and its
-// range's extent is given as 0 so that it decodes to the range's min, as
-// codec::decode_field does).
-void stage_unorm(double& code, double& scale, double& inverse, uint32_t value, int bits) {
-  code = double(value);
+// A unorm field's scale and inverse (a 0-bit field: code 0, scale 1, and its range's
+// extent is given as 0 so that it decodes to the range's min, as codec::decode_field
+// does).
+void stage_unorm_scale(double& scale, double& inverse, int bits) {
   scale = bits == 0 ? 1.0 : quant::detail::max_code(bits);
   inverse = bits == 0 ? 1.0 : kInverseUnormScale[size_t(bits)];
 }
@@ -83,11 +81,12 @@ void stage(simd::VelocityKeys& lanes, size_t l, const Pending& p) {
   uint64_t offset = key_offset(view, p.key);
   stage_smallest_three(lanes.pose, l, in.read_unmasked(offset, 2 + 3 * pose_bits), pose_bits);
   offset += 2 + 3 * pose_bits;
-  for (int k = 0; k < 2; ++k) lanes.axis[k][l] = double(uint32_t(in.read(offset + k * axis_bits, axis_bits)));
+  lanes.axis_angle[l] = in.read_unmasked(offset, 2 * axis_bits + angle_bits);
+  lanes.axis_bits[l] = uint64_t(axis_bits);
+  lanes.angle_bits[l] = uint64_t(angle_bits);
   lanes.axis_half[l] = quant::detail::snorm_half_range(axis_bits);
   lanes.axis_inverse_half[l] = kInverseHalfRange[size_t(axis_bits)];
-  stage_unorm(lanes.angle[l], lanes.angle_scale[l], lanes.angle_inverse_scale[l],
-              uint32_t(in.read(offset + 2 * axis_bits, angle_bits)), angle_bits);
+  stage_unorm_scale(lanes.angle_scale[l], lanes.angle_inverse_scale[l], angle_bits);
   lanes.angle_extent[l] = angle_bits == 0 ? 0.0 : double(view.params[0]);
   lanes.frames[l] = codec::segment_frames(view.frames[p.key], view.frames[p.key + 1]);
 }
@@ -98,16 +97,12 @@ template <class Pending>
 void stage(simd::VectorKeys& lanes, size_t l, const Pending& p) {
   const codec::TrackView& view = *p.view;
   const quant::BitReader in = view.reader();
-  for (int which = 0; which < 2; ++which) {
-    uint64_t offset = key_offset(view, p.key + uint32_t(which));
-    for (int c = 0; c < 3; ++c) {
-      const int bits = view.header.bits[c];
-      stage_unorm(lanes.code[which][c][l], lanes.scale[c][l], lanes.inverse_scale[c][l],
-                  uint32_t(in.read(offset, bits)), bits);
-      offset += uint64_t(bits);
-    }
-  }
+  const int total = view.header.bits[0] + view.header.bits[1] + view.header.bits[2];
+  for (int which = 0; which < 2; ++which)
+    lanes.code[which][l] = in.read_unmasked(key_offset(view, p.key + uint32_t(which)), total);
   for (int c = 0; c < 3; ++c) {
+    lanes.bits[c][l] = uint64_t(view.header.bits[c]);
+    stage_unorm_scale(lanes.scale[c][l], lanes.inverse_scale[c][l], view.header.bits[c]);
     lanes.min[c][l] = double(view.params[c]);
     lanes.extent[c][l] = view.header.bits[c] == 0 ? 0.0 : double(view.params[3 + c]);
   }
@@ -157,9 +152,11 @@ void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, VectorStor
   }
 }
 
+// (A key's fields are read at once: 64 bits at most together.)
 bool range_fields_within(const codec::TrackView& view) {
-  return within(view.header.bits[0], 0, kWidestField) && within(view.header.bits[1], 0, kWidestField) &&
-         within(view.header.bits[2], 0, kWidestField) && view.params.size() >= 6;
+  const int b0 = view.header.bits[0], b1 = view.header.bits[1], b2 = view.header.bits[2];
+  return within(b0, 0, kWidestField) && within(b1, 0, kWidestField) && within(b2, 0, kWidestField) &&
+         b0 + b1 + b2 <= 64 && view.params.size() >= 6;
 }
 
 bool rotation_taken(const codec::TrackView& view) {
@@ -169,7 +166,7 @@ bool rotation_taken(const codec::TrackView& view) {
       return within(b0, 2, 20);
     case Codec::velocity:
       return within(b0, 2, 20) && within(b1, 4, kWidestField) && within(b2, 0, kWidestField) &&
-             !view.params.empty();
+             2 * b1 + b2 <= 64 && !view.params.empty();
     case Codec::expmap:
       return range_fields_within(view);
     case Codec::velocity_chained:

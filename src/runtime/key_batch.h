@@ -2,8 +2,9 @@
 // refresh finds stale, gathered and decoded together in the ISA's double lanes
 // (simd::VelocityKeys, KeyframeKeys, VectorKeys in simd/kernels.h, their kernels in
 // simd/key_lanes_impl.h); rotations in one batch, translations and scales in another. Each track's search and
-// bit reads stay scalar (every track has its own key frames and widths); the arithmetic of its key, chains of
-// divisions and square roots, runs several tracks at a time. A random seek refreshes every animated track at
+// reads of its packed codes stay scalar (every track has its own key frames); taking the codes apart into
+// fields (each lane by its own widths) and the arithmetic of its key, chains of divisions and square roots,
+// run several tracks at a time. A random seek refreshes every animated track at
 // once: their chains then share instructions instead of following each other.
 #pragma once
 
@@ -30,8 +31,8 @@ class KeyBatch {
 
   // Whether `view` is a track this batch decodes: animated, not velocity_chained,
   // each field of a width its decoder accepts and the kernels' tests cover (up to 24
-  // bits; any other track is decoded by the codec's scalar decoder, which reports a
-  // width it does not accept).
+  // bits), the fields read at once 64 bits at most (any other track is decoded by the
+  // codec's scalar decoder, which reports a width it does not accept).
   static bool takes(const codec::TrackView& view);
   // Queues `joint`'s track `view` (which it takes) for its segment at `key` (which
   // starts one); `segment` is where its cache keeps it.
