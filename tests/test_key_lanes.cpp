@@ -158,13 +158,14 @@ size_t mismatches_of(const simd::KernelTable& kernels, const Track& track, bool 
   runtime::RotationKeyBatch rotation_batch(segments);
   runtime::VectorKeyBatch vector_batch(segments);
   EXPECT_TRUE(vector ? runtime::VectorKeyBatch::takes(view) : runtime::RotationKeyBatch::takes(view)) << what;
+  const uint32_t prepared = vector ? vector_batch.prepare(view) : rotation_batch.prepare(view);
   for (uint32_t k = 0; k < segments; ++k) {
     if (vector) {
       runtime::write_vector(want.vector, k, codec::decode_vector(view, track.frames[k], {0, 0, 0}));
-      vector_batch.add(view, k, k, vectors[k]);
+      vector_batch.add(prepared, k, k, vectors[k]);
     } else {
       runtime::write_rotation(want.rotation, track.codec, k, scalar_segment(view, k));
-      rotation_batch.add(view, k, k, rotations[k]);
+      rotation_batch.add(prepared, k, k, rotations[k]);
     }
   }
   rotation_batch.flush(kernels, got.rotation);

@@ -252,21 +252,19 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
   size_t rotations = 0, vectors = 0;
-  for (size_t j = 0; j < s.joints; ++j) {
-    s.rotation_caches[j].batched = RotationKeyBatch::takes(s.views.rotation[j]);
-    rotations += s.rotation_caches[j].batched ? 1 : 0;
-  }
-  for (auto [views, caches] :
-       {std::pair{&s.views.translation, &s.translation_caches}, std::pair{&s.views.scale, &s.scale_caches}}) {
-    size_t taken = 0;
-    for (size_t j = 0; j < s.joints; ++j) {
-      (*caches)[j].batched = VectorKeyBatch::takes((*views)[j]);
-      taken += (*caches)[j].batched ? 1 : 0;
-    }
-    vectors = std::max(vectors, taken);
+  for (const codec::TrackView& view : s.views.rotation) rotations += RotationKeyBatch::takes(view) ? 1 : 0;
+  for (const auto* views : {&s.views.translation, &s.views.scale}) {
+    for (const codec::TrackView& view : *views) vectors += VectorKeyBatch::takes(view) ? 1 : 0;
   }
   s.rotation_keys = std::make_unique<RotationKeyBatch>(rotations);
   s.vector_keys = std::make_unique<VectorKeyBatch>(vectors);
+  for (size_t j = 0; j < s.joints; ++j) {
+    if (RotationKeyBatch::takes(s.views.rotation[j]))
+      s.rotation_caches[j].batch_track = s.rotation_keys->prepare(s.views.rotation[j]);
+    for (auto [views, caches] :
+         {std::pair{&s.views.translation, &s.translation_caches}, std::pair{&s.views.scale, &s.scale_caches}})
+      if (VectorKeyBatch::takes((*views)[j])) (*caches)[j].batch_track = s.vector_keys->prepare((*views)[j]);
+  }
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
 }
@@ -355,8 +353,9 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
         write_chained_rotation(rotation, j, view, *slot);
       return;
     }
-    if (cache.batched)
-      return rotation_keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
+    if (cache.batch_track != kNotBatched)
+      return rotation_keys->add(cache.batch_track, key_after(view, lookup_frame, cache.segment), j,
+                                cache.segment);
     fetch_rotation(view, bind[j].rotation, lookup_frame, cache);
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
@@ -372,8 +371,9 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
           const codec::TrackView& view = tracks[j];
           if (view.header.kind != TrackKind::animated)  // (its cache is not read: nothing to keep)
             return write_constant_vector(store, j, constant_vector_value(view, bind_of(j)));
-          if (cache.batched)
-            return vector_keys->add(view, key_after(view, lookup_frame, cache.segment), j, cache.segment);
+          if (cache.batch_track != kNotBatched)
+            return vector_keys->add(cache.batch_track, key_after(view, lookup_frame, cache.segment), j,
+                                    cache.segment);
           fetch_vector(view, bind_of(j), lookup_frame, cache);
           write_vector(store, j, cache.segment);
         },

@@ -40,20 +40,34 @@ constexpr std::array<double, 256> kInverseFrames = [] {
 bool within(int bits, int lo, int hi) { return bits >= lo && bits <= hi; }
 
 // A smallest-three code (its fields LSB first: the dropped index, then the kept
-// components in index order; the bits above them are ignored) into lane l.
-void stage_smallest_three(simd::SmallestThreeLanes& lanes, size_t l, uint64_t code, int bits) {
+// components in index order; the bits above them are ignored) into lane l, its
+// fields' constants track.[0]'s.
+template <class Track>
+void stage_smallest_three(simd::SmallestThreeLanes& lanes, size_t l, uint64_t code, const Track& track) {
   lanes.code[l] = code;
-  lanes.bits[l] = uint64_t(bits);
-  lanes.half[l] = quant::detail::snorm_half_range(bits);
-  lanes.inverse_half[l] = kInverseHalfRange[size_t(bits)];
+  lanes.bits[l] = track.bits[0];
+  lanes.half[l] = track.scale[0];
+  lanes.inverse_half[l] = track.inverse_scale[0];
 }
 
-// A unorm field's scale and inverse (a 0-bit field: code 0, scale 1, and its range's
-// extent is given as 0 so that it decodes to the range's min, as codec::decode_field
-// does).
-void stage_unorm_scale(double& scale, double& inverse, int bits) {
-  scale = bits == 0 ? 1.0 : quant::detail::max_code(bits);
-  inverse = bits == 0 ? 1.0 : kInverseUnormScale[size_t(bits)];
+// A snorm field's constants (component c of `track`): its half range and inverse.
+template <class Track>
+void prepare_snorm(Track& track, int c, int bits) {
+  track.bits[c] = uint64_t(bits);
+  track.scale[c] = quant::detail::snorm_half_range(bits);
+  track.inverse_scale[c] = kInverseHalfRange[size_t(bits)];
+}
+
+// A unorm field's constants in [min, min + extent] (a 0-bit field: code 0, scale 1,
+// and its range's extent is given as 0 so that it decodes to the range's min, as
+// codec::decode_field does).
+template <class Track>
+void prepare_unorm(Track& track, int c, int bits, float min, float extent) {
+  track.bits[c] = uint64_t(bits);
+  track.scale[c] = bits == 0 ? 1.0 : quant::detail::max_code(bits);
+  track.inverse_scale[c] = bits == 0 ? 1.0 : kInverseUnormScale[size_t(bits)];
+  track.min[c] = double(min);
+  track.extent[c] = bits == 0 ? 0.0 : double(extent);
 }
 
 uint64_t key_offset(const codec::TrackView& view, uint32_t key) {
@@ -61,53 +75,51 @@ uint64_t key_offset(const codec::TrackView& view, uint32_t key) {
 }
 
 // As codec::decode_keyframe_key reads the segment's two keys.
-template <class Pending>
-void stage(simd::KeyframeKeys& lanes, size_t l, const Pending& p) {
-  const codec::TrackView& view = *p.view;
-  const int bits = view.header.bits[0];
+template <class Track>
+void stage(simd::KeyframeKeys& lanes, size_t l, const Track& track, uint32_t key) {
+  const codec::TrackView& view = *track.view;
+  const int bits = int(2 + 3 * track.bits[0]);
   const quant::BitReader in = view.reader();
-  const uint64_t offset = key_offset(view, p.key);
-  stage_smallest_three(lanes.pose[0], l, in.read_unmasked(offset, 2 + 3 * bits), bits);
-  stage_smallest_three(lanes.pose[1], l, in.read_unmasked(offset + view.header.key_bits, 2 + 3 * bits), bits);
+  const uint64_t offset = key_offset(view, key);
+  stage_smallest_three(lanes.pose[0], l, in.read_unmasked(offset, bits), track);
+  stage_smallest_three(lanes.pose[1], l, in.read_unmasked(offset + view.header.key_bits, bits), track);
 }
 
 // As codec::decode_velocity_key reads the key: pose, axis u and v, angle.
-template <class Pending>
-void stage(simd::VelocityKeys& lanes, size_t l, const Pending& p) {
-  const codec::TrackView& view = *p.view;
-  const int pose_bits = view.header.bits[0], axis_bits = view.header.bits[1],
-            angle_bits = view.header.bits[2];
+template <class Track>
+void stage(simd::VelocityKeys& lanes, size_t l, const Track& track, uint32_t key) {
+  const codec::TrackView& view = *track.view;
   const quant::BitReader in = view.reader();
-  uint64_t offset = key_offset(view, p.key);
-  stage_smallest_three(lanes.pose, l, in.read_unmasked(offset, 2 + 3 * pose_bits), pose_bits);
-  offset += 2 + 3 * pose_bits;
-  lanes.axis_angle[l] = in.read_unmasked(offset, 2 * axis_bits + angle_bits);
-  lanes.axis_bits[l] = uint64_t(axis_bits);
-  lanes.angle_bits[l] = uint64_t(angle_bits);
-  lanes.axis_half[l] = quant::detail::snorm_half_range(axis_bits);
-  lanes.axis_inverse_half[l] = kInverseHalfRange[size_t(axis_bits)];
-  stage_unorm_scale(lanes.angle_scale[l], lanes.angle_inverse_scale[l], angle_bits);
-  lanes.angle_extent[l] = angle_bits == 0 ? 0.0 : double(view.params[0]);
-  lanes.frames[l] = codec::segment_frames(view.frames[p.key], view.frames[p.key + 1]);
+  const uint64_t offset = key_offset(view, key), pose_bits = 2 + 3 * track.bits[0];
+  stage_smallest_three(lanes.pose, l, in.read_unmasked(offset, int(pose_bits)), track);
+  lanes.axis_angle[l] = in.read_unmasked(offset + pose_bits, int(2 * track.bits[1] + track.bits[2]));
+  lanes.axis_bits[l] = track.bits[1];
+  lanes.angle_bits[l] = track.bits[2];
+  lanes.axis_half[l] = track.scale[1];
+  lanes.axis_inverse_half[l] = track.inverse_scale[1];
+  lanes.angle_scale[l] = track.scale[2];
+  lanes.angle_inverse_scale[l] = track.inverse_scale[2];
+  lanes.angle_extent[l] = track.extent[2];
+  lanes.frames[l] = codec::segment_frames(view.frames[key], view.frames[key + 1]);
 }
 
 // As codec::expmap_key (read_log) and codec::decode_vector (read_value) read the
 // segment's two keys: three range fields each.
-template <class Pending>
-void stage(simd::VectorKeys& lanes, size_t l, const Pending& p) {
-  const codec::TrackView& view = *p.view;
+template <class Track>
+void stage(simd::VectorKeys& lanes, size_t l, const Track& track, uint32_t key) {
+  const codec::TrackView& view = *track.view;
   const quant::BitReader in = view.reader();
-  const int total = view.header.bits[0] + view.header.bits[1] + view.header.bits[2];
-  for (int which = 0; which < 2; ++which)
-    lanes.code[which][l] = in.read_unmasked(key_offset(view, p.key + uint32_t(which)), total);
+  const int total = int(track.bits[0] + track.bits[1] + track.bits[2]);
+  for (uint32_t which = 0; which < 2; ++which)
+    lanes.code[which][l] = in.read_unmasked(key_offset(view, key + which), total);
   for (int c = 0; c < 3; ++c) {
-    lanes.bits[c][l] = uint64_t(view.header.bits[c]);
-    stage_unorm_scale(lanes.scale[c][l], lanes.inverse_scale[c][l], view.header.bits[c]);
-    lanes.min[c][l] = double(view.params[c]);
-    lanes.extent[c][l] = view.header.bits[c] == 0 ? 0.0 : double(view.params[3 + c]);
+    lanes.bits[c][l] = track.bits[c];
+    lanes.scale[c][l] = track.scale[c];
+    lanes.inverse_scale[c][l] = track.inverse_scale[c];
+    lanes.min[c][l] = track.min[c];
+    lanes.extent[c][l] = track.extent[c];
   }
-  const uint32_t span =
-      view.frames[p.key + 1] - view.frames[p.key];  // (a uint32 difference, as they take it)
+  const uint32_t span = view.frames[key + 1] - view.frames[key];  // (a uint32 difference, as they take it)
   lanes.inverse_frames[l] = span < kInverseFrames.size() ? kInverseFrames[span] : 1.0 / double(span);
 }
 
@@ -122,22 +134,26 @@ void write_poses(const Lanes& lanes, size_t l, size_t j, RotationStore& out) {
 }
 
 template <class Pending>
-void write(const simd::KeyframeKeys& lanes, size_t l, const Pending& p, RotationStore& out) {
+void write(const simd::KeyframeKeys& lanes, size_t l, const Pending& p, const codec::TrackView& view,
+           RotationStore& out) {
   write_poses(lanes, l, p.joint, out);
   // (A validated clip's key frames increase up to its last frame, runtime::validated_track_views:
   // frame1 is never kForever here.)
-  out.rate[p.joint] = keyframe_rate(p.view->frames[p.key], p.view->frames[p.key + 1]);
+  const std::span<const uint32_t> frames = view.frames;
+  out.rate[p.joint] = keyframe_rate(frames[p.key], frames[p.key + 1]);
 }
 
 template <class Pending>
-void write(const simd::VelocityKeys& lanes, size_t l, const Pending& p, RotationStore& out) {
+void write(const simd::VelocityKeys& lanes, size_t l, const Pending& p, const codec::TrackView& /*view*/,
+           RotationStore& out) {
   write_poses(lanes, l, p.joint, out);
   for (int c = 0; c < 3; ++c) out.c[c][p.joint] = lanes.c[c][l];
   out.rate[p.joint] = lanes.rate[l];
 }
 
 template <class Pending>
-void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, RotationStore& out) {  // expmap
+void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, const codec::TrackView& /*view*/,
+           RotationStore& out) {  // expmap
   for (int c = 0; c < 3; ++c) {
     out.c[c][p.joint] = lanes.v0[c][l];
     out.d[c][p.joint] = lanes.delta[c][l];
@@ -145,7 +161,8 @@ void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, RotationSt
 }
 
 template <class Pending>
-void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, VectorStore& out) {
+void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, const codec::TrackView& /*view*/,
+           VectorStore& out) {
   for (int c = 0; c < 3; ++c) {
     out.value[c][p.joint] = lanes.v0[c][l];
     out.velocity[c][p.joint] = lanes.delta[c][l];
@@ -187,6 +204,24 @@ bool KeyBatch<Segment>::takes(const codec::TrackView& view) {
 }
 
 template <class Segment>
+uint32_t KeyBatch<Segment>::prepare(const codec::TrackView& view) {
+  Track track{};
+  track.view = &view;
+  const uint8_t* bits = view.header.bits;
+  if (std::is_same_v<Segment, RotationSegment> && view.codec != Codec::expmap) {
+    prepare_snorm(track, 0, bits[0]);  // the pose
+    if (view.codec == Codec::velocity) {
+      prepare_snorm(track, 1, bits[1]);
+      prepare_unorm(track, 2, bits[2], 0.0f, view.params[0]);
+    }
+  } else {
+    for (int c = 0; c < 3; ++c) prepare_unorm(track, c, bits[c], view.params[c], view.params[3 + c]);
+  }
+  tracks_.push_back(track);
+  return uint32_t(tracks_.size() - 1);
+}
+
+template <class Segment>
 template <class Lanes>
 void KeyBatch<Segment>::flush_as(void (*decode)(Lanes&), Store& out) {
   // One per thread and kind of lanes, hot in cache whichever Context runs (lanes
@@ -195,12 +230,16 @@ void KeyBatch<Segment>::flush_as(void (*decode)(Lanes&), Store& out) {
   try {
     for (size_t begin = 0; begin < pending_.size(); begin += simd::kKeyLanes) {
       lanes.count = std::min(simd::kKeyLanes, pending_.size() - begin);
-      for (size_t l = 0; l < lanes.count; ++l) stage(lanes, l, pending_[begin + l]);
+      for (size_t l = 0; l < lanes.count; ++l) {
+        const Pending& p = pending_[begin + l];
+        stage(lanes, l, tracks_[p.track], p.key);
+      }
       decode(lanes);
       for (size_t l = 0; l < lanes.count; ++l) {
         const Pending& p = pending_[begin + l];
-        write(lanes, l, p, out);
-        const uint32_t frame0 = p.view->frames[p.key], frame1 = p.view->frames[p.key + 1];
+        const codec::TrackView& view = *tracks_[p.track].view;
+        write(lanes, l, p, view, out);
+        const uint32_t frame0 = view.frames[p.key], frame1 = view.frames[p.key + 1];
         out.frame0[p.joint] = stream_frame(frame0);
         out.frame1[p.joint] = stream_frame(frame1);
         p.segment->key = p.key;
@@ -221,7 +260,7 @@ void KeyBatch<Segment>::flush(const simd::KernelTable& kernels, Store& out) {
   if constexpr (std::is_same_v<Segment, VectorSegment>) {
     flush_as(kernels.decode_vector_keys, out);
   } else {
-    switch (pending_.front().view->codec) {  // (a clip's tracks are all of its codec)
+    switch (tracks_[pending_.front().track].view->codec) {  // (a clip's tracks are all of its codec)
       case Codec::keyframe:
         return flush_as(kernels.decode_keyframe_keys, out);
       case Codec::velocity:

@@ -27,17 +27,23 @@ class KeyBatch {
  public:
   using Store = std::conditional_t<std::is_same_v<Segment, RotationSegment>, RotationStore, VectorStore>;
 
-  explicit KeyBatch(size_t tracks) { pending_.reserve(tracks); }
+  explicit KeyBatch(size_t tracks) {
+    tracks_.reserve(tracks);
+    pending_.reserve(tracks);
+  }
 
   // Whether `view` is a track this batch decodes: animated, not velocity_chained,
   // each field of a width its decoder accepts and the kernels' tests cover (up to 24
   // bits), the fields read at once 64 bits at most (any other track is decoded by the
   // codec's scalar decoder, which reports a width it does not accept).
   static bool takes(const codec::TrackView& view);
-  // Queues `joint`'s track `view` (which it takes) for its segment at `key` (which
-  // starts one); `segment` is where its cache keeps it.
-  void add(const codec::TrackView& view, uint32_t key, size_t joint, Segment& segment) {
-    pending_.push_back({&view, key, joint, &segment});
+  // Readies `view` (which it takes, and which must outlive the batch) for add(): its
+  // fields' constants, computed once. Returns its number for add().
+  uint32_t prepare(const codec::TrackView& view);
+  // Queues `joint`'s prepared `track` for its segment at `key` (which starts one);
+  // `segment` is where its cache keeps it.
+  void add(uint32_t track, uint32_t key, size_t joint, Segment& segment) {
+    pending_.push_back({track, key, joint, &segment});
   }
   // Decodes every queued segment, writes its lane of `out` (constants and frames) and
   // its cache's key and frames (all a later search reads of it). If a key cannot be
@@ -46,8 +52,18 @@ class KeyBatch {
   // Forgets what is queued (after an error elsewhere: those lanes stay stale).
   void abandon() { pending_.clear(); }
 
-  struct Pending {
+  // A prepared track: its view and what its lanes take of its header and params, by
+  // codec. Keyframe: [0] the pose's width, half range and its inverse. Velocity: [0]
+  // the same; [1] the axis's; [2] the angle's width, unorm scale (2^bits − 1, 1 for 0
+  // bits), its inverse and extent (0 for 0 bits). Range fields (expmap, and every
+  // vector track): each component's width, unorm scale and inverse, min and extent.
+  struct Track {
     const codec::TrackView* view;
+    uint64_t bits[3];
+    double scale[3], inverse_scale[3], min[3], extent[3];
+  };
+  struct Pending {
+    uint32_t track;  // in tracks_
     uint32_t key;
     size_t joint;
     Segment* segment;
@@ -57,6 +73,7 @@ class KeyBatch {
   template <class Lanes>
   void flush_as(void (*decode)(Lanes&), Store& out);
 
+  std::vector<Track> tracks_;  // prepared
   std::vector<Pending> pending_;
 };
 

@@ -38,17 +38,19 @@ TrackViews validated_track_views(const CompressedClip& clip);
 // its anchor every time. For a track decoded in a batch (runtime/key_batch.h) only
 // the segment's key, frame0 and frame1 are kept (what key_after reads; its constants
 // go straight to the lanes): nothing else of it is read.
-// `batched`: whether a KeyBatch decodes the track (KeyBatch::takes, asked once).
+// `batch_track`: the track's number in the Context's KeyBatch (KeyBatch::prepare), if
+// one decodes it.
+inline constexpr uint32_t kNotBatched = UINT32_MAX;
 struct RotationCache {
   RotationSegment segment;
   std::optional<codec::RotationChainCursor>* chain = nullptr;
   const TrackSnapshots* snapshots = &kNoSnapshots;  // the track's in a SeekIndex
-  bool batched = false;
+  uint32_t batch_track = kNotBatched;
 };
 struct VectorCache {
   VectorSegment segment;
   std::optional<codec::VectorChainCursor>* chain = nullptr;
-  bool batched = false;
+  uint32_t batch_track = kNotBatched;
 };
 
 // The value of a bind or constant rotation track, as fetch_rotation's segment holds it
