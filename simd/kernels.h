@@ -86,7 +86,8 @@ struct ChainCrossings {
   // only leads to a later key needs none (in a seek, most steps).
   bool constants;
   // In: the pose at the key left and that key's rotation vector (radians); the
-  // entered key's rotation vector and its segment's length in frames (>= 1).
+  // entered key's rotation vector and (read only with `constants`) its segment's
+  // length in frames (>= 1).
   // Out: pose and left are the entered key's (the next step leaves it).
   alignas(64) double pose[4][kLanes];  // x y z w
   alignas(64) double left[3][kLanes];
@@ -109,17 +110,18 @@ using ChainCrossFn = void (*)(ChainCrossings& crossings);
 // width up to 24 bits in tests/test_key_lanes.cpp; wider fields are not batched). A random seek decodes every
 // animated track: the divisions and square roots of many keys then share each instruction, and no lane waits
 // on a branch. Structure of arrays, 64-byte aligned; a kernel computes lanes [0, count) rounded up to the
-// ISA's double width (lanes past `count` are computed too, whatever they hold, and ignored). Left
-// uninitialized: callers fill what they use. A key's fields are given packed as read (the kernel takes them
-// apart by integer shifts, each lane by its own widths), each field's scale (a snorm's half range
-// 2^(bits-1) - 1, a unorm's 2^bits - 1) and the scale's inverse rounded to nearest.
+// ISA's double width (lanes past `count` are computed too, and ignored: they hold what an earlier batch
+// staged there, or zeros, so that their widths are valid ones). Left uninitialized: callers fill what they
+// use. A key's fields are given packed as read (the kernel takes them apart by integer shifts, each lane by
+// its own widths), each field's scale (a snorm's half range 2^(bits-1) - 1, a unorm's 2^bits - 1) and the
+// scale's inverse rounded to nearest.
 inline constexpr size_t kKeyLanes = 16;
 
 // Smallest three: the code as read (LSB first: the dropped component's index in 2
 // bits, then the three kept fields of `bits` each; bits above them ignored) and the
 // kept fields' width (2-20), half range and its inverse. (The kernel takes the
-// fields apart: integer shifts of the whole vector instead of ten scalar operations
-// for each key.)
+// fields apart: on AVX2 and AVX-512 by integer shifts of a whole vector, each lane by
+// its own width, instead of ten scalar operations for each key.)
 struct SmallestThreeLanes {
   alignas(64) uint64_t code[kKeyLanes];
   alignas(64) uint64_t bits[kKeyLanes];

@@ -143,15 +143,15 @@ struct XsimdOps {
     return _mm256_sub_pd(_mm256_castsi256_pd(_mm256_or_si256(u, exponent)), _mm256_castsi256_pd(exponent));
   }
 #endif
-  // Bit fields of packed codes, lanes [i, i + double_width) (arrays 64-byte aligned at
-  // i): N consecutive fields of each lane's code from bit `first` on, field k
+  // Bit fields of packed codes, lanes [i, i + double_width) (arrays aligned as a
+  // double vector at i): N consecutive fields of each lane's code from bit `first` on, field k
   // width[k] bits wide in that lane: out[k] = double(field k), exactly (widths up to
   // 24, every field inside the code's 64 bits). Integer shifts by each lane's own
   // count on AVX2 and AVX-512; lane by lane otherwise (SSE has no such shift).
   template <size_t N>
   static void unpack_fields(const uint64_t* code, uint64_t first, const uint64_t* const (&width)[N],
                             D (&out)[N]) {
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512DQ__)  // (_mm512_cvtepu64_pd is DQ)
     if constexpr (double_width == 8) {
       const __m512i c = _mm512_load_si512(code), one = _mm512_set1_epi64(1);
       __m512i shift = _mm512_set1_epi64(int64_t(first));
@@ -191,7 +191,7 @@ struct XsimdOps {
   // double(code & (2^bits − 1)) of lanes [i, i + double_width), one width for all.
   static D low_field(const uint64_t* code, int bits) {
     const uint64_t mask = (uint64_t(1) << bits) - 1;
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) && defined(__AVX512DQ__)
     if constexpr (double_width == 8)
       return _mm512_cvtepu64_pd(_mm512_and_si512(_mm512_load_si512(code), _mm512_set1_epi64(int64_t(mask))));
 #endif

@@ -108,6 +108,8 @@ TEST(BitStream, UnmaskedReadsHoldTheFieldInTheirLowBits) {
       }
     }
     EXPECT_THROW(reader.read_unmasked(~uint64_t(0) - 2, 8), vela::Error);
+    EXPECT_THROW(reader.read_unmasked(0, -1), vela::Error);
+    EXPECT_THROW(reader.read_unmasked(0, 65), vela::Error);
   }
 }
 

@@ -146,47 +146,74 @@ RotationSegment scalar_segment(const codec::TrackView& view, uint32_t key) {
   }
 }
 
-// Segments of `track` whose lanes differ between the scalar decode + write and the
-// batch: a rotation track of its codec, or (`vector`) a translation or scale track.
-size_t mismatches_of(const simd::KernelTable& kernels, const Track& track, bool vector,
+// Segments of `tracks` whose lanes differ between the scalar decode + write and the
+// batch: rotation tracks of their codec, or (`vector`) translation or scale tracks.
+// The tracks' segments are queued in turn (segment k of each track, then k + 1), so
+// that a kernel call mixes tracks of different widths when there are several.
+size_t mismatches_of(const simd::KernelTable& kernels, const std::vector<const Track*>& tracks, bool vector,
                      const std::string& what) {
-  const codec::TrackView view = track.view();
-  const size_t segments = track.frames.size() - 1;
-  Streams want(segments), got(segments);
-  std::vector<RotationSegment> rotations(segments);
-  std::vector<VectorSegment> vectors(segments);
-  runtime::RotationKeyBatch rotation_batch(segments);
-  runtime::VectorKeyBatch vector_batch(segments);
-  EXPECT_TRUE(vector ? runtime::VectorKeyBatch::takes(view) : runtime::RotationKeyBatch::takes(view)) << what;
-  const uint32_t prepared = vector ? vector_batch.prepare(view) : rotation_batch.prepare(view);
-  for (uint32_t k = 0; k < segments; ++k) {
-    if (vector) {
-      runtime::write_vector(want.vector, k, codec::decode_vector(view, track.frames[k], {0, 0, 0}));
-      vector_batch.add(prepared, k, k, vectors[k]);
-    } else {
-      runtime::write_rotation(want.rotation, track.codec, k, scalar_segment(view, k));
-      rotation_batch.add(prepared, k, k, rotations[k]);
+  std::vector<codec::TrackView> views;
+  std::vector<size_t> first_lane;  // each track's segments' lanes start here
+  size_t lanes = 0, longest = 0;
+  for (const Track* t : tracks) {
+    views.push_back(t->view());
+    first_lane.push_back(lanes);
+    lanes += t->frames.size() - 1;
+    longest = std::max(longest, t->frames.size() - 1);
+  }
+  Streams want(lanes), got(lanes);
+  std::vector<RotationSegment> rotations(lanes);
+  std::vector<VectorSegment> vectors(lanes);
+  runtime::RotationKeyBatch rotation_batch(lanes);
+  runtime::VectorKeyBatch vector_batch(lanes);
+  std::vector<uint32_t> prepared;
+  for (const codec::TrackView& view : views) {
+    EXPECT_TRUE(vector ? runtime::VectorKeyBatch::takes(view) : runtime::RotationKeyBatch::takes(view))
+        << what;
+    prepared.push_back(vector ? vector_batch.prepare(view) : rotation_batch.prepare(view));
+  }
+  for (uint32_t k = 0; k < longest; ++k) {
+    for (size_t t = 0; t < tracks.size(); ++t) {
+      if (k + 1 >= tracks[t]->frames.size()) continue;
+      const codec::TrackView& view = views[t];
+      const size_t lane = first_lane[t] + k;
+      if (vector) {
+        runtime::write_vector(want.vector, lane, codec::decode_vector(view, tracks[t]->frames[k], {0, 0, 0}));
+        vector_batch.add(prepared[t], k, lane, vectors[lane]);
+      } else {
+        runtime::write_rotation(want.rotation, tracks[t]->codec, lane, scalar_segment(view, k));
+        rotation_batch.add(prepared[t], k, lane, rotations[lane]);
+      }
     }
   }
   rotation_batch.flush(kernels, got.rotation);
   vector_batch.flush(kernels, got.vector);
   size_t mismatches = 0;
-  for (size_t k = 0; k < segments; ++k) {
-    const uint32_t key = vector ? vectors[k].key : rotations[k].key;
-    const uint32_t frame0 = vector ? vectors[k].frame0 : rotations[k].frame0;
-    const uint32_t frame1 = vector ? vectors[k].frame1 : rotations[k].frame1;
-    bool same = key == k && frame0 == track.frames[k] && frame1 == track.frames[k + 1];
-    for (size_t s = 0; s < want.floats.size(); ++s)
-      same = same && std::memcmp(&want.floats[s][k], &got.floats[s][k], sizeof(float)) == 0;
-    for (size_t s = 0; s < want.ints.size(); ++s) same = same && want.ints[s][k] == got.ints[s][k];
-    if (!same && mismatches++ < 3) {
-      std::string w, g;
+  for (size_t t = 0; t < tracks.size(); ++t) {
+    for (uint32_t k = 0; k + 1 < tracks[t]->frames.size(); ++k) {
+      const size_t lane = first_lane[t] + k;
+      const uint32_t key = vector ? vectors[lane].key : rotations[lane].key;
+      const uint32_t frame0 = vector ? vectors[lane].frame0 : rotations[lane].frame0;
+      const uint32_t frame1 = vector ? vectors[lane].frame1 : rotations[lane].frame1;
+      bool same = key == k && frame0 == tracks[t]->frames[k] && frame1 == tracks[t]->frames[k + 1];
       for (size_t s = 0; s < want.floats.size(); ++s)
-        w += " " + std::to_string(want.floats[s][k]), g += " " + std::to_string(got.floats[s][k]);
-      ADD_FAILURE() << what << ", segment " << k << ":\n  scalar" << w << "\n  batch " << g;
+        same = same && std::memcmp(&want.floats[s][lane], &got.floats[s][lane], sizeof(float)) == 0;
+      for (size_t s = 0; s < want.ints.size(); ++s) same = same && want.ints[s][lane] == got.ints[s][lane];
+      if (!same && mismatches++ < 3) {
+        std::string w, g;
+        for (size_t s = 0; s < want.floats.size(); ++s)
+          w += " " + std::to_string(want.floats[s][lane]), g += " " + std::to_string(got.floats[s][lane]);
+        ADD_FAILURE() << what << ", track " << t << " segment " << k << ":\n  scalar" << w << "\n  batch "
+                      << g;
+      }
     }
   }
   return mismatches;
+}
+
+size_t mismatches_of(const simd::KernelTable& kernels, const Track& track, bool vector,
+                     const std::string& what) {
+  return mismatches_of(kernels, std::vector<const Track*>{&track}, vector, what);
 }
 
 std::vector<std::array<uint8_t, 3>> widths_of(Codec codec) {
@@ -242,6 +269,35 @@ TEST(KeyLanes, EveryIsaDecodesEveryCodecsKeysAsTheScalarDecoders) {
     }
   }
   EXPECT_GE(isas, 1);
+}
+
+// Tracks of different widths in the same kernel calls: each lane takes its codes
+// apart by its own widths.
+TEST(KeyLanes, TracksOfDifferentWidthsShareKernelCalls) {
+  for (const Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    const simd::KernelTable& kernels = simd::kernels_for(isa);
+    for (const Codec codec : {Codec::keyframe, Codec::velocity, Codec::expmap}) {
+      std::mt19937 rng(91 + uint32_t(codec));
+      std::vector<Track> tracks;
+      const std::vector<std::array<uint8_t, 3>> widths = widths_of(codec);
+      for (size_t i = 0; i < widths.size(); i += 3) {  // (short tracks: their keys' every code is not needed)
+        const uint8_t bits[3] = {widths[i][0], widths[i][1], widths[i][2]};
+        Track t = random_track(codec, bits, rng);
+        const size_t keys = std::min<size_t>(t.frames.size(), 40);
+        t.frames.resize(keys);
+        t.header.num_keys = uint32_t(keys);
+        tracks.push_back(std::move(t));
+      }
+      std::vector<const Track*> all;
+      for (const Track& t : tracks) all.push_back(&t);
+      const std::string what = std::string(isa_name(isa)) + " " + codec_name(codec);
+      EXPECT_EQ(mismatches_of(kernels, all, false, what + " rotations"), 0u);
+      if (codec == Codec::expmap) {
+        EXPECT_EQ(mismatches_of(kernels, all, true, what + " as vector tracks"), 0u);
+      }
+    }
+  }
 }
 
 // A track with a field wider than the kernels' tests cover, or narrower than its

@@ -371,6 +371,58 @@ TEST(RuntimeContext, ACorruptChainedKeyFailsWhereItIsPlayedAndNowhereElse) {
   EXPECT_GT(failures_checked, 0) << "no bit flip made playback fail";
 }
 
+// Seeks in a clip with more animated chained tracks than a kernel call has lanes
+// (tracks wait for a lane; finished ones are packed away), one bit of the payload
+// flipped so that some seeks fail while the other tracks' chains are midway: every
+// time must then fail in the playing Context exactly when it fails in a fresh one,
+// else give its bits (a cursor left with a pose not of its key would give others).
+// Most seeks step forward a little, so that the cursors walk on from where they are.
+TEST(RuntimeContext, AChainedSeekThatFailsMidwayLeavesTheOtherCursorsRight) {
+  const CompressedClip& good = testing::compressed_synthetic(Codec::velocity_chained, 40, 200);
+  size_t chained = 0;
+  for (const TrackHeader& h : good.rotations) chained += h.kind == TrackKind::animated ? 1 : 0;
+  ASSERT_GT(chained, 16u) << "(the lanes of a kernel call)";
+  const auto fails = [](Context& context, double t, std::vector<Transformf>& pose) {
+    try {
+      sample(context, t, pose);
+      return false;
+    } catch (const Error&) {
+      return true;
+    }
+  };
+  int failed_seeks = 0, flips_checked = 0;
+  for (size_t bit = good.payload.size() * 4; bit < good.payload.size() * 8 && flips_checked < 4; bit += 7) {
+    CompressedClip clip = good;
+    clip.payload[bit / 8] ^= uint8_t(1u << (bit % 8));
+    std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+    bool any_fails = false;  // (most flips give other valid velocities: those are skipped)
+    for (int i = 0; i < 16 && !any_fails; ++i) {
+      Context fresh(clip, default_variant(clip.codec), Isa::scalar);
+      any_fails = fails(fresh, clip.duration() * (i + 0.5) / 16, b);
+    }
+    if (!any_fails) continue;
+    ++flips_checked;
+    for (const Isa isa : {Isa::scalar, best_isa()}) {
+      Context playing(clip, default_variant(clip.codec), isa);
+      std::mt19937 rng{uint32_t(bit)};
+      std::uniform_real_distribution<double> anywhere(0.0, clip.duration()),
+          ahead(0.0, 8.0 / clip.sample_rate);
+      double t = 0;
+      for (int i = 0; i < 120; ++i) {
+        t = i % 4 == 0 ? anywhere(rng) : std::min(t + ahead(rng), clip.duration());
+        Context fresh(clip, default_variant(clip.codec), isa);
+        const bool fresh_fails = fails(fresh, t, b), playing_fails = fails(playing, t, a);
+        failed_seeks += playing_fails ? 1 : 0;
+        ASSERT_EQ(playing_fails, fresh_fails) << "bit " << bit << " " << isa_name(isa) << " t=" << t;
+        if (!fresh_fails) {
+          ASSERT_TRUE(same_bits(a, b)) << "bit " << bit << " " << isa_name(isa) << " t=" << t;
+        }
+      }
+    }
+  }
+  EXPECT_GT(failed_seeks, 0) << "no bit flip made a seek fail";
+}
+
 TEST(RuntimeContext, VelaIsaSelectsOrRefuses) {
   const char* saved = std::getenv("VELA_ISA");
   const std::string keep = saved ? saved : "";

@@ -130,7 +130,7 @@ inline uint64_t BitReader::read(uint64_t bit_offset, int bits) const {
 inline uint64_t BitReader::read_unmasked(uint64_t bit_offset, int bits) const {
   const uint64_t first = bit_offset >> 3;
   // (bits + the shift ≤ 63: the 8 bytes at `first` hold them all.)
-  if (bits <= 56 && first < bytes_.size() && bytes_.size() - first >= 8) [[likely]] {
+  if (bits >= 0 && bits <= 56 && first < bytes_.size() && bytes_.size() - first >= 8) [[likely]] {
     uint64_t value;
     std::memcpy(&value, bytes_.data() + first, sizeof value);
     if constexpr (std::endian::native == std::endian::big) value = __builtin_bswap64(value);

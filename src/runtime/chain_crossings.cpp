@@ -1,7 +1,6 @@
 #include "runtime/chain_crossings.h"
 
 #include <algorithm>
-#include <exception>
 
 #include "codec/chain_math.h"
 #include "codec/grid_blocks.h"
@@ -52,21 +51,13 @@ void ChainCrossingBatch::load(simd::ChainCrossings& lanes, size_t l, const Pendi
   lanes.frames[l] = 1.0;  // (until its last step: only that step's constants are written)
 }
 
-void ChainCrossingBatch::read_velocities(simd::ChainCrossings& lanes, size_t busy, size_t* failed) {
-  lanes.constants = false;
-  for (size_t l = 0; l < busy; ++l) {
-    codec::RotationChainCursor& c = **lane_[l].slot;
-    try {
-      codec::read_next_velocity(c);
-    } catch (...) {
-      *failed = l;
-      throw;
-    }
-    for (int i = 0; i < 3; ++i) lanes.entered[i][l] = c.vector[i];
-    if (lane_[l].steps == 1) {
-      lanes.frames[l] = codec::segment_frames(lane_[l].view->frames[c.key], lane_[l].view->frames[c.key + 1]);
-      lanes.constants = true;
-    }
+void ChainCrossingBatch::read_velocity(simd::ChainCrossings& lanes, size_t l) {
+  codec::RotationChainCursor& c = **lane_[l].slot;
+  codec::read_next_velocity(c);
+  for (int i = 0; i < 3; ++i) lanes.entered[i][l] = c.vector[i];
+  if (lane_[l].steps == 1) {
+    lanes.frames[l] = codec::segment_frames(lane_[l].view->frames[c.key], lane_[l].view->frames[c.key + 1]);
+    lanes.constants = true;
   }
 }
 
@@ -101,6 +92,7 @@ size_t ChainCrossingBatch::pack(simd::ChainCrossings& lanes, size_t busy) {
       for (int i = 0; i < 4; ++i) lanes.pose[i][kept] = lanes.pose[i][l];
       for (int i = 0; i < 3; ++i) lanes.left[i][kept] = lanes.left[i][l];
       lane_[kept] = lane_[l];
+      lane_[l].slot = nullptr;
     }
     ++kept;
   }
@@ -118,11 +110,12 @@ void ChainCrossingBatch::flush(const simd::KernelTable& kernels, RotationStore& 
   // the next queued one, or is packed away. A track's pose stays in its lane (the
   // kernel's output is the next step's input) until its last step.
   while (busy > 0) {
-    size_t failed = 0;
+    lanes.constants = false;
+    size_t l = 0;
     try {
-      read_velocities(lanes, busy, &failed);
+      for (; l < busy; ++l) read_velocity(lanes, l);
     } catch (...) {
-      abandon_after(lanes, failed, kernels, out);
+      abandon_after(lanes, l, busy, kernels, out);
       throw;
     }
     lanes.count = busy;
@@ -132,19 +125,21 @@ void ChainCrossingBatch::flush(const simd::KernelTable& kernels, RotationStore& 
   pending_.clear();
 }
 
-void ChainCrossingBatch::abandon_after(simd::ChainCrossings& lanes, size_t failed,
+void ChainCrossingBatch::abandon_after(simd::ChainCrossings& lanes, size_t failed, size_t busy,
                                        const simd::KernelTable& kernels, RotationStore& out) {
   (*lane_[failed].slot).reset();
   // The lanes after the failed one have not read this round: their cursors stand at
   // the key they entered last round, whose pose is in the lane.
-  for (size_t l = failed + 1; l < kLanes && lane_[l].slot; ++l) keep_pose(lanes, l);
+  for (size_t l = failed + 1; l < busy; ++l) keep_pose(lanes, l);
   // The ones before it have read: their step is taken (and written if it was their last).
   if (failed > 0) {
     lanes.count = failed;
     kernels.cross_chained_keys(lanes);
-    for (size_t l = 0; l < failed; ++l) keep_pose(lanes, l);
-    size_t no_more = pending_.size();
-    finish_round(lanes, failed, out, no_more);
+    for (size_t l = 0; l < failed; ++l) {
+      keep_pose(lanes, l);
+      if (--lane_[l].steps == 0)
+        write_segment(lanes, l, *lane_[l].view, (*lane_[l].slot)->key, lane_[l].joint, out);
+    }
   }
   abandon();
 }

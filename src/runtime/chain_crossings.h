@@ -15,7 +15,6 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <exception>
 #include <optional>
 #include <vector>
 
@@ -45,7 +44,10 @@ class ChainCrossingBatch {
   // stand at a key they hold, their lanes stay stale) and vela::Error thrown.
   void flush(const simd::KernelTable& kernels, RotationStore& out);
   // Forgets what is queued (after an error elsewhere: every cursor holds its key).
-  void abandon() { pending_.clear(); }
+  void abandon() {
+    pending_.clear();
+    lane_.fill({});
+  }
   // The most steps a queued track has still to take (0 if none is queued; for tests).
   uint32_t most_steps_queued() const {
     uint32_t most = 0;
@@ -67,9 +69,8 @@ class ChainCrossingBatch {
 
   // Lane l takes the queued `track`: its cursor's pose and velocity.
   void load(simd::ChainCrossings& lanes, size_t l, const Pending& track);
-  // The track of each lane [0, busy) reads its next key's velocity. If a read throws,
-  // *failed is its lane.
-  void read_velocities(simd::ChainCrossings& lanes, size_t busy, size_t* failed);
+  // Lane l's track reads its next key's velocity (throws like read_next_velocity).
+  void read_velocity(simd::ChainCrossings& lanes, size_t l);
   // After a step of lanes [0, busy): a lane whose track took its last step writes its
   // segment and its cursor's pose, and takes the next queued track (pending_[next++])
   // if any. Returns how many lanes are still busy, packed at the front.
@@ -79,14 +80,16 @@ class ChainCrossingBatch {
   size_t pack(simd::ChainCrossings& lanes, size_t busy);
   // Lane l's pose into its track's cursor.
   void keep_pose(const simd::ChainCrossings& lanes, size_t l);
-  // After lane `failed`'s read threw: every other cursor keeps the key and pose it
-  // holds (the lanes before it finish their step), its own is dropped, the queue is
-  // emptied.
-  void abandon_after(simd::ChainCrossings& lanes, size_t failed, const simd::KernelTable& kernels,
-                     RotationStore& out);
+  // After lane `failed`'s read threw (of lanes [0, busy)): every other cursor keeps
+  // the key and pose it holds (the lanes before it finish their step), its own is
+  // dropped, the queue and the lanes are emptied.
+  void abandon_after(simd::ChainCrossings& lanes, size_t failed, size_t busy,
+                     const simd::KernelTable& kernels, RotationStore& out);
 
   std::vector<Pending> pending_;
-  std::array<Pending, kLanes> lane_{};  // each lane's track (slot null: none), steps left
+  // Each lane's track and its steps left; null slots from the first idle lane on
+  // (between flushes, all).
+  std::array<Pending, kLanes> lane_{};
 };
 
 // (Inline: sequential playback adds every crossing.)

@@ -251,20 +251,23 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
-  size_t rotations = 0, vectors = 0;
-  for (const codec::TrackView& view : s.views.rotation) rotations += RotationKeyBatch::takes(view) ? 1 : 0;
-  for (const auto* views : {&s.views.translation, &s.views.scale}) {
-    for (const codec::TrackView& view : *views) vectors += VectorKeyBatch::takes(view) ? 1 : 0;
-  }
-  s.rotation_keys = std::make_unique<RotationKeyBatch>(rotations);
-  s.vector_keys = std::make_unique<VectorKeyBatch>(vectors);
+  // The batches' queues are sized for the tracks they take (translations and scales
+  // are flushed one channel at a time).
+  s.rotation_keys = std::make_unique<RotationKeyBatch>(0);
+  s.vector_keys = std::make_unique<VectorKeyBatch>(0);
+  size_t rotations = 0, translations = 0, scales = 0;
   for (size_t j = 0; j < s.joints; ++j) {
-    if (RotationKeyBatch::takes(s.views.rotation[j]))
-      s.rotation_caches[j].batch_track = s.rotation_keys->prepare(s.views.rotation[j]);
-    for (auto [views, caches] :
-         {std::pair{&s.views.translation, &s.translation_caches}, std::pair{&s.views.scale, &s.scale_caches}})
-      if (VectorKeyBatch::takes((*views)[j])) (*caches)[j].batch_track = s.vector_keys->prepare((*views)[j]);
+    const auto take = [](auto& batch, const codec::TrackView& view, auto& cache, size_t& taken) {
+      if (!batch.takes(view)) return;
+      cache.batch_track = batch.prepare(view);
+      ++taken;
+    };
+    take(*s.rotation_keys, s.views.rotation[j], s.rotation_caches[j], rotations);
+    take(*s.vector_keys, s.views.translation[j], s.translation_caches[j], translations);
+    take(*s.vector_keys, s.views.scale[j], s.scale_caches[j], scales);
   }
+  s.rotation_keys->reserve(rotations);
+  s.vector_keys->reserve(std::max(translations, scales));
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
 }
@@ -405,7 +408,7 @@ Context::Context(const CompressedClip& clip, Variant variant, Isa isa, const See
 Context::Context(const SegmentTable& table) : Context(table, default_isa()) {}
 
 // Nothing is decoded: no track views, segment caches, cursors or crossing queue (most
-// of a decoding context's memory, ~38 of ~47 KB for 44 joints: a crowd's instances
+// of a decoding context's memory, ~41 of ~50 KB for 44 joints: a crowd's instances
 // stay small). The clip was validated by the table.
 Context::Context(const SegmentTable& table, Isa isa) : state_(std::make_unique<State>()) {
   check_isa(isa);

@@ -8,6 +8,7 @@
 #include "codec/codecs.h"
 #include "quant/checks.h"
 #include "runtime/lane_writers.h"
+#include "vela/error.h"
 
 namespace vela::runtime {
 namespace {
@@ -133,39 +134,28 @@ void write_poses(const Lanes& lanes, size_t l, size_t j, RotationStore& out) {
   }
 }
 
-template <class Pending>
-void write(const simd::KeyframeKeys& lanes, size_t l, const Pending& p, const codec::TrackView& view,
-           RotationStore& out) {
-  write_poses(lanes, l, p.joint, out);
-  // (A validated clip's key frames increase up to its last frame, runtime::validated_track_views:
-  // frame1 is never kForever here.)
-  const std::span<const uint32_t> frames = view.frames;
-  out.rate[p.joint] = keyframe_rate(frames[p.key], frames[p.key + 1]);
+// (The keyframe codec's rate is written by flush_as, from the segment's frames.)
+void write(const simd::KeyframeKeys& lanes, size_t l, size_t joint, RotationStore& out) {
+  write_poses(lanes, l, joint, out);
 }
 
-template <class Pending>
-void write(const simd::VelocityKeys& lanes, size_t l, const Pending& p, const codec::TrackView& /*view*/,
-           RotationStore& out) {
-  write_poses(lanes, l, p.joint, out);
-  for (int c = 0; c < 3; ++c) out.c[c][p.joint] = lanes.c[c][l];
-  out.rate[p.joint] = lanes.rate[l];
+void write(const simd::VelocityKeys& lanes, size_t l, size_t joint, RotationStore& out) {
+  write_poses(lanes, l, joint, out);
+  for (int c = 0; c < 3; ++c) out.c[c][joint] = lanes.c[c][l];
+  out.rate[joint] = lanes.rate[l];
 }
 
-template <class Pending>
-void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, const codec::TrackView& /*view*/,
-           RotationStore& out) {  // expmap
+void write(const simd::VectorKeys& lanes, size_t l, size_t joint, RotationStore& out) {  // expmap
   for (int c = 0; c < 3; ++c) {
-    out.c[c][p.joint] = lanes.v0[c][l];
-    out.d[c][p.joint] = lanes.delta[c][l];
+    out.c[c][joint] = lanes.v0[c][l];
+    out.d[c][joint] = lanes.delta[c][l];
   }
 }
 
-template <class Pending>
-void write(const simd::VectorKeys& lanes, size_t l, const Pending& p, const codec::TrackView& /*view*/,
-           VectorStore& out) {
+void write(const simd::VectorKeys& lanes, size_t l, size_t joint, VectorStore& out) {
   for (int c = 0; c < 3; ++c) {
-    out.value[c][p.joint] = lanes.v0[c][l];
-    out.velocity[c][p.joint] = lanes.delta[c][l];
+    out.value[c][joint] = lanes.v0[c][l];
+    out.velocity[c][joint] = lanes.delta[c][l];
   }
 }
 
@@ -205,6 +195,8 @@ bool KeyBatch<Segment>::takes(const codec::TrackView& view) {
 
 template <class Segment>
 uint32_t KeyBatch<Segment>::prepare(const codec::TrackView& view) {
+  // (Its widths index the tables of inverses, and it reads the params takes() checked.)
+  if (!takes(view)) throw Error("internal: a key batch was given a track it does not take");
   Track track{};
   track.view = &view;
   const uint8_t* bits = view.header.bits;
@@ -238,8 +230,12 @@ void KeyBatch<Segment>::flush_as(void (*decode)(Lanes&), Store& out) {
       for (size_t l = 0; l < lanes.count; ++l) {
         const Pending& p = pending_[begin + l];
         const codec::TrackView& view = *tracks_[p.track].view;
-        write(lanes, l, p, view, out);
+        write(lanes, l, p.joint, out);
         const uint32_t frame0 = view.frames[p.key], frame1 = view.frames[p.key + 1];
+        // (A validated clip's key frames increase up to its last frame,
+        // runtime::validated_track_views: frame1 is never kForever here.)
+        if constexpr (std::is_same_v<Lanes, simd::KeyframeKeys>)
+          out.rate[p.joint] = keyframe_rate(frame0, frame1);
         out.frame0[p.joint] = stream_frame(frame0);
         out.frame1[p.joint] = stream_frame(frame1);
         p.segment->key = p.key;

@@ -27,10 +27,9 @@ class KeyBatch {
  public:
   using Store = std::conditional_t<std::is_same_v<Segment, RotationSegment>, RotationStore, VectorStore>;
 
-  explicit KeyBatch(size_t tracks) {
-    tracks_.reserve(tracks);
-    pending_.reserve(tracks);
-  }
+  // Room for `queued` tracks in a flush (reserve() for more).
+  explicit KeyBatch(size_t queued) { pending_.reserve(queued); }
+  void reserve(size_t queued) { pending_.reserve(queued); }
 
   // Whether `view` is a track this batch decodes: animated, not velocity_chained,
   // each field of a width its decoder accepts and the kernels' tests cover (up to 24
