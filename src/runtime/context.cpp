@@ -251,23 +251,29 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
-  // The batches' queues are sized for the tracks they take (translations and scales
-  // are flushed one channel at a time).
-  s.rotation_keys = std::make_unique<RotationKeyBatch>(0);
-  s.vector_keys = std::make_unique<VectorKeyBatch>(0);
+  // The tracks the batches take, marked in their caches; then the batches, sized for
+  // them (translations and scales are flushed one channel at a time), prepare them.
   size_t rotations = 0, translations = 0, scales = 0;
+  const auto mark = [](bool taken, auto& cache, size_t& count) {
+    if (!taken) return;
+    cache.batch_track = 0;
+    ++count;
+  };
   for (size_t j = 0; j < s.joints; ++j) {
-    const auto take = [](auto& batch, const codec::TrackView& view, auto& cache, size_t& taken) {
-      if (!batch.takes(view)) return;
-      cache.batch_track = batch.prepare(view);
-      ++taken;
-    };
-    take(*s.rotation_keys, s.views.rotation[j], s.rotation_caches[j], rotations);
-    take(*s.vector_keys, s.views.translation[j], s.translation_caches[j], translations);
-    take(*s.vector_keys, s.views.scale[j], s.scale_caches[j], scales);
+    mark(RotationKeyBatch::takes(s.views.rotation[j]), s.rotation_caches[j], rotations);
+    mark(VectorKeyBatch::takes(s.views.translation[j]), s.translation_caches[j], translations);
+    mark(VectorKeyBatch::takes(s.views.scale[j]), s.scale_caches[j], scales);
   }
-  s.rotation_keys->reserve(rotations);
-  s.vector_keys->reserve(std::max(translations, scales));
+  s.rotation_keys = std::make_unique<RotationKeyBatch>(rotations, rotations);
+  s.vector_keys = std::make_unique<VectorKeyBatch>(std::max(translations, scales), translations + scales);
+  const auto prepare = [](auto& batch, const codec::TrackView& view, auto& cache) {
+    if (cache.batch_track != kNotBatched) cache.batch_track = batch.prepare(view);
+  };
+  for (size_t j = 0; j < s.joints; ++j) {
+    prepare(*s.rotation_keys, s.views.rotation[j], s.rotation_caches[j]);
+    prepare(*s.vector_keys, s.views.translation[j], s.translation_caches[j]);
+    prepare(*s.vector_keys, s.views.scale[j], s.scale_caches[j]);
+  }
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
 }

@@ -27,9 +27,11 @@ class KeyBatch {
  public:
   using Store = std::conditional_t<std::is_same_v<Segment, RotationSegment>, RotationStore, VectorStore>;
 
-  // Room for `queued` tracks in a flush (reserve() for more).
-  explicit KeyBatch(size_t queued) { pending_.reserve(queued); }
-  void reserve(size_t queued) { pending_.reserve(queued); }
+  // Room for `queued` tracks in a flush and `tracks` prepared ones.
+  explicit KeyBatch(size_t queued, size_t tracks = 0) {
+    pending_.reserve(queued);
+    tracks_.reserve(tracks);
+  }
 
   // Whether `view` is a track this batch decodes: animated, not velocity_chained,
   // each field of a width its decoder accepts and the kernels' tests cover (up to 24
