@@ -29,6 +29,19 @@ struct ExactBuffer {
   size_t size;
 };
 
+// Calls check(bytes, reader) for random streams of 1..24 bytes, each read from an
+// exact heap allocation.
+template <class Check>
+void for_short_streams(uint64_t seed, Check check) {
+  std::mt19937_64 rng(seed);
+  for (size_t size = 1; size <= 24; ++size) {
+    std::vector<uint8_t> bytes(size);
+    for (uint8_t& b : bytes) b = uint8_t(rng());
+    const ExactBuffer buffer(bytes);
+    check(bytes, vq::BitReader(buffer.span()));
+  }
+}
+
 }  // namespace
 
 TEST(BitStream, LayoutIsLeastSignificantBitFirst) {
@@ -64,14 +77,9 @@ TEST(BitStream, RandomFieldsRoundTrip) {
 
 TEST(BitStream, EveryWidthAtEveryAlignmentNearTheEnd) {
   // 64-bit values straddling the word boundary, and reads inside the last 8 bytes
-  // (the bytewise tail), for streams of 8..24 bytes.
-  std::mt19937_64 rng(11);
-  for (size_t size = 1; size <= 24; ++size) {
-    std::vector<uint8_t> bytes(size);
-    for (uint8_t& b : bytes) b = uint8_t(rng());
-    const ExactBuffer buffer(bytes);
-    const vq::BitReader reader(buffer.span());
-    const uint64_t total = size * 8;
+  // (the bytewise tail), for streams of 1..24 bytes.
+  for_short_streams(11, [](const std::vector<uint8_t>& bytes, const vq::BitReader& reader) {
+    const uint64_t total = bytes.size() * 8;
     for (uint64_t offset = 0; offset <= total; ++offset) {
       for (int bits = 0; bits <= 64 && offset + uint64_t(bits) <= total; ++bits) {
         uint64_t expected = 0;
@@ -79,38 +87,32 @@ TEST(BitStream, EveryWidthAtEveryAlignmentNearTheEnd) {
           const uint64_t at = offset + uint64_t(i);
           expected |= uint64_t((bytes[at / 8] >> (at % 8)) & 1) << i;
         }
-        ASSERT_EQ(reader.read(offset, bits), expected) << "size " << size << " offset " << offset;
+        ASSERT_EQ(reader.read(offset, bits), expected) << "size " << bytes.size() << " offset " << offset;
       }
     }
-  }
+  });
 }
 
 TEST(BitStream, UnmaskedReadsHoldTheFieldInTheirLowBits) {
-  // Every width at every alignment of streams of 1..24 bytes: the low bits
-  // are read()'s (exact allocations: ASan sees any overread), and past the end it
-  // throws as read() does, overflowing offsets included.
-  std::mt19937_64 rng(13);
-  for (size_t size = 1; size <= 24; ++size) {
-    std::vector<uint8_t> bytes(size);
-    for (uint8_t& b : bytes) b = uint8_t(rng());
-    const ExactBuffer buffer(bytes);
-    const vq::BitReader reader(buffer.span());
-    const uint64_t total = size * 8;
+  // Every width at every alignment: the low bits are read()'s, and past the end it
+  // throws as read() does, overflowing offsets and bad widths included.
+  for_short_streams(13, [](const std::vector<uint8_t>& bytes, const vq::BitReader& reader) {
+    const uint64_t total = bytes.size() * 8;
     for (uint64_t offset = 0; offset <= total + 8; ++offset) {
       for (int bits = 0; bits <= 64; ++bits) {
         if (offset + uint64_t(bits) <= total) {
           ASSERT_EQ(reader.read_unmasked(offset, bits) & mask(bits), reader.read(offset, bits))
-              << "size " << size << " offset " << offset << " bits " << bits;
+              << "size " << bytes.size() << " offset " << offset << " bits " << bits;
         } else {
           EXPECT_THROW(reader.read_unmasked(offset, bits), vela::Error)
-              << "size " << size << " offset " << offset;
+              << "size " << bytes.size() << " offset " << offset;
         }
       }
     }
     EXPECT_THROW(reader.read_unmasked(~uint64_t(0) - 2, 8), vela::Error);
     EXPECT_THROW(reader.read_unmasked(0, -1), vela::Error);
     EXPECT_THROW(reader.read_unmasked(0, 65), vela::Error);
-  }
+  });
 }
 
 TEST(BitStream, ReadsPastTheEndThrow) {
