@@ -79,11 +79,11 @@ uint64_t key_offset(const codec::TrackView& view, uint32_t key) {
 template <class Track>
 void stage(simd::KeyframeKeys& lanes, size_t l, const Track& track, uint32_t key) {
   const codec::TrackView& view = *track.view;
-  const int bits = int(2 + 3 * track.bits[0]);
+  const int code_bits = int(2 + 3 * track.bits[0]);
   const quant::BitReader in = view.reader();
   const uint64_t offset = key_offset(view, key);
-  stage_smallest_three(lanes.pose[0], l, in.read_unmasked(offset, bits), track);
-  stage_smallest_three(lanes.pose[1], l, in.read_unmasked(offset + view.header.key_bits, bits), track);
+  stage_smallest_three(lanes.pose[0], l, in.read_unmasked(offset, code_bits), track);
+  stage_smallest_three(lanes.pose[1], l, in.read_unmasked(offset + view.header.key_bits, code_bits), track);
 }
 
 // As codec::decode_velocity_key reads the key: pose, axis u and v, angle.
@@ -200,8 +200,8 @@ uint32_t KeyBatch<Segment>::prepare(const codec::TrackView& view) {
   Track track{};
   track.view = &view;
   const uint8_t* bits = view.header.bits;
-  if (std::is_same_v<Segment, RotationSegment> && view.codec != Codec::expmap) {
-    prepare_snorm(track, 0, bits[0]);  // the pose
+  if (std::is_same_v<Segment, RotationSegment> && view.codec != Codec::expmap) {  // smallest three
+    prepare_snorm(track, 0, bits[0]);                                             // the pose
     if (view.codec == Codec::velocity) {
       prepare_snorm(track, 1, bits[1]);
       prepare_unorm(track, 2, bits[2], 0.0f, view.params[0]);
