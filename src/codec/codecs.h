@@ -78,9 +78,9 @@ RotationSegment decode_expmap_key(const TrackView& view, uint32_t key);
 RotationSegment decode_expmap_key_vectors(const TrackView& view, uint32_t key);
 RotationSegment decode_keyframe_key(const TrackView& view, uint32_t key);
 
-// Any rotation track (bind: `bind` is the value) at `frame`.
 // A constant rotation track's value (its params, normalized).
 Quatd constant_rotation_value(const TrackView& view);
+// Any rotation track (bind: `bind` is the value) at `frame`.
 RotationSegment decode_rotation(const TrackView& view, uint32_t frame, Quatd bind,
                                 const RotationSegment* previous);
 

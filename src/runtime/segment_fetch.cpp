@@ -11,12 +11,6 @@
 namespace vela::runtime {
 namespace {
 
-// Constant and bind values as the codecs build them (frame1 = kForever, no motion).
-RotationSegment constant_rotation(const Quatd& q, Codec codec) {
-  return codec::constant_rotation_segment(q, codec);
-}
-VectorSegment constant_vector(const Vec3d& v) { return codec::constant_vector_segment(v); }
-
 RotationSegment decode_key(const codec::TrackView& view, uint32_t key, RotationCache& cache) {
   switch (view.codec) {
     case Codec::velocity:
@@ -48,8 +42,8 @@ void animated_rotation(const codec::TrackView& view, uint32_t frame, RotationCac
   }
   if (s.frame1 == kForever) {  // (no validated clip's key: its frames are below 2^24)
     const uint32_t k = s.key;
-    s = constant_rotation(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q,
-                          view.codec);  // (expmap: no pose decoded)
+    // (As the codecs build constant values; expmap: no pose decoded.)
+    s = codec::constant_rotation_segment(view.codec == Codec::expmap ? quat_exp(s.v0) : s.q, view.codec);
     s.key = k;
   }
 }
@@ -116,7 +110,7 @@ void fetch_rotation(const codec::TrackView& view, const Quatd& bind, uint32_t fr
 void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t frame, VectorCache& cache) {
   switch (view.header.kind) {
     case TrackKind::bind:
-      cache.segment = constant_vector(bind);
+      cache.segment = codec::constant_vector_segment(bind);
       return;
     case TrackKind::constant:
       cache.segment = codec::decode_vector(view, frame, bind);  // (a constant segment already)
@@ -126,7 +120,7 @@ void fetch_vector(const codec::TrackView& view, const Vec3d& bind, uint32_t fram
   }
   VectorSegment s = view.codec == Codec::velocity_chained ? chained_vector(view, frame, cache)
                                                           : codec::decode_vector(view, frame, bind);
-  if (s.frame1 == kForever) s = constant_vector(s.value);
+  if (s.frame1 == kForever) s = codec::constant_vector_segment(s.value);
   cache.segment = s;
 }
 
