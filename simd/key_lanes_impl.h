@@ -89,14 +89,22 @@ inline QuatD<O> smallest_three_lanes(const SmallestThreeLanes& in, size_t i) {
   O::unpack_fields(in.code + i, 2, {in.bits + i, in.bits + i, in.bits + i}, kept);
   for (int k = 0; k < 3; ++k) kept[k] = snorm_lanes<O>(kept[k], half, inverse_half) * limit;
   const D zero = O::splat_double(0.0), one = O::splat_double(1.0);
-  const D largest =
-      O::sqrt_double(max_of<O>(zero, one - (kept[0] * kept[0] + kept[1] * kept[1] + kept[2] * kept[2])));
+  const D sum_squares = kept[0] * kept[0] + kept[1] * kept[1] + kept[2] * kept[2];
+  const D largest = O::sqrt_double(max_of<O>(zero, one - sum_squares));
   // Component i is kept[i] before the dropped one, kept[i − 1] after it.
   const auto at = [&](double index, const D& is, const D& otherwise) {
     return O::select_equal_double(dropped, index, is, otherwise);
   };
-  return normalized<O>({at(0, largest, kept[0]), at(1, largest, at(0, kept[0], kept[1])),
-                        at(2, largest, at(3, kept[2], kept[1])), at(3, largest, kept[2])});
+  const QuatD<O> q = {at(0, largest, kept[0]), at(1, largest, at(0, kept[0], kept[1])),
+                      at(2, largest, at(3, kept[2], kept[1])), at(3, largest, kept[2])};
+  // Normalized only where sum_squares > 1 (2- or 3-bit codes, or a damaged file's:
+  // quant::decode_smallest_three), and computed only if a lane needs it.
+  if (!O::any_less_double(one, sum_squares)) return q;
+  const QuatD<O> n = normalized<O>(q);
+  const auto pick = [&](const D& normalized_c, const D& c) {
+    return O::select_less_double(one, sum_squares, normalized_c, c);
+  };
+  return {pick(n.x, q.x), pick(n.y, q.y), pick(n.z, q.z), pick(n.w, q.w)};
 }
 
 // quant::decode_octahedral (from_square, then normalize) of codes u, v.

@@ -43,6 +43,7 @@ struct ScalarOps {
   static D select_positive(D x, D if_positive, D otherwise) { return x > 0.0 ? if_positive : otherwise; }
   static D quotient(D x, D y, D /*inverse*/) { return x / y; }
   static D select_less_double(D x, D y, D if_less, D otherwise) { return x < y ? if_less : otherwise; }
+  static bool any_less_double(D x, D y) { return x < y; }
   static D select_equal_double(D x, double value, D if_equal, D otherwise) {
     return x == value ? if_equal : otherwise;
   }

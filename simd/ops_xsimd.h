@@ -120,6 +120,7 @@ struct XsimdOps {
   static D select_less_double(const D& x, const D& y, const D& if_less, const D& otherwise) {
     return xsimd::select(x < y, if_less, otherwise);
   }
+  static bool any_less_double(const D& x, const D& y) { return xsimd::any(x < y); }
   static D select_equal_double(const D& x, double value, const D& if_equal, const D& otherwise) {
     return xsimd::select(x == D(value), if_equal, otherwise);
   }

@@ -164,9 +164,11 @@ TEST(QuaternionQuantization, SmallestThreeDropsTheLargestComponent) {
 // The decoder is the file format's arithmetic: it must give, bit for bit, what the
 // layout's definition gives (a 2-bit index, then the kept components in index order,
 // each decode_snorm · 1/√2; the dropped one √max(0, 1 − Σ kept²), summed in index
-// order; then normalize), for every width and any code, malformed ones included.
+// order; normalized only if Σ kept² > 1), for every width and any code, malformed
+// ones (Σ kept² > 1) included.
 TEST(QuaternionQuantization, SmallestThreeDecodesAsTheLayoutDefines) {
   std::mt19937_64 rng(43);
+  size_t normalized = 0;
   for (int bits = 2; bits <= 20; ++bits) {
     const uint64_t mask = (uint64_t(1) << bits) - 1;
     for (int i = 0; i < 4000; ++i) {
@@ -180,11 +182,34 @@ TEST(QuaternionQuantization, SmallestThreeDecodesAsTheLayoutDefines) {
         sum_squares += expected[c] * expected[c];
       }
       expected[int(code & 3)] = std::sqrt(std::max(0.0, 1.0 - sum_squares));
-      expected = vela::normalize(expected);
+      if (sum_squares > 1.0) expected = vela::normalize(expected), ++normalized;
       const Quatd decoded = vq::decode_smallest_three(code, bits);
       for (int c = 0; c < 4; ++c)
         ASSERT_EQ(std::bit_cast<uint64_t>(decoded[c]), std::bit_cast<uint64_t>(expected[c]))
             << "bits " << bits << ", code " << code << ", component " << c;
+    }
+  }
+  EXPECT_GT(normalized, 1000u);  // (both cases checked)
+}
+
+// What the decoder leaves unnormalized is unit to rounding: every code the encoders
+// write (plain and precise, every width) decodes to |q| within 4e-16 of 1; from 4
+// bits up its kept squares sum to at most ~0.91 (each component off by at most half a
+// step, √½ / 14), so the dropped one is at least 0.3 and never clamped.
+TEST(QuaternionQuantization, SmallestThreeCodesOfRotationsDecodeToUnitQuaternions) {
+  std::mt19937_64 rng(47);
+  for (int bits = 2; bits <= 20; ++bits) {
+    for (int i = 0; i < 2000; ++i) {
+      const Quatd q = random_rotation(rng);
+      for (const uint64_t code :
+           {vq::encode_smallest_three(q, bits), vq::encode_smallest_three_precise(q, bits)}) {
+        const Quatd d = vq::decode_smallest_three(code, bits);
+        const double norm = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z + d.w * d.w);
+        ASSERT_NEAR(norm, 1.0, 4e-16) << "bits " << bits << ", code " << code;
+        if (bits >= 4) {
+          ASSERT_GE(d[int(code & 3)], 0.3) << "bits " << bits << ", code " << code;
+        }
+      }
     }
   }
 }

@@ -6,8 +6,13 @@
 #   tools/alternate_bench.sh FILTER ROUNDS BENCH_BINARY...
 #   tools/alternate_bench.sh '^playback/sequential_table/13_07/' 3 old/bench/vela_bench build/perf/bench/vela_bench
 #
-# The shared clips are read from $VELA_DATA_DIR (default ../shared/data).
+# The shared clips are read from $VELA_DATA_DIR (default ../shared/data). Each run has
+# address-space randomization turned off (setarch -R, where present): with it on, runs
+# of one binary on the Intel Xeon fell into a fast and a slow group up to 30–50 % apart
+# (where its streams and stack landed), and with it off they agree to ~3 %.
 set -euo pipefail
+norandom=()
+setarch -R true 2>/dev/null && norandom=(setarch -R)
 if [[ $# -lt 3 ]]; then
   sed -n '2,8p' "$0" >&2
   exit 2
@@ -20,7 +25,7 @@ trap 'rm -rf "$out"' EXIT
 for _ in $(seq "$rounds"); do
   i=0
   for bench in "$@"; do
-    VELA_DATA_DIR=$data "$bench" --benchmark_filter="$filter" --benchmark_min_time=0.05 \
+    VELA_DATA_DIR=$data "${norandom[@]}" "$bench" --benchmark_filter="$filter" --benchmark_min_time=0.05 \
       --benchmark_repetitions=5 --benchmark_format=csv 2>/dev/null |
       grep -E '^"(playback|crowd)' | grep -v '_mean\|_median\|_stddev\|_cv' >>"$out/$i.csv" || true
     i=$((i + 1))
