@@ -193,9 +193,9 @@ TEST(QuaternionQuantization, SmallestThreeDecodesAsTheLayoutDefines) {
 }
 
 // What the decoder leaves unnormalized is unit to rounding: every code the encoders
-// write (plain and precise, every width) decodes to |q| within 4e-16 of 1; from 4
-// bits up its kept squares sum to at most ~0.91 (each component off by at most half a
-// step, √½ / 14), so the dropped one is at least 0.3 and never clamped.
+// write (plain and precise, every width) decodes to |q| within 4e-16 of 1, and from 3
+// bits up its dropped component is never clamped to 0 (at least √(1/18) ≈ 0.236 at 3
+// bits, where the kept squares sum to 17/18 at most, and ~0.42 from 4 bits up).
 TEST(QuaternionQuantization, SmallestThreeCodesOfRotationsDecodeToUnitQuaternions) {
   std::mt19937_64 rng(47);
   for (int bits = 2; bits <= 20; ++bits) {
@@ -206,8 +206,8 @@ TEST(QuaternionQuantization, SmallestThreeCodesOfRotationsDecodeToUnitQuaternion
         const Quatd d = vq::decode_smallest_three(code, bits);
         const double norm = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z + d.w * d.w);
         ASSERT_NEAR(norm, 1.0, 4e-16) << "bits " << bits << ", code " << code;
-        if (bits >= 4) {
-          ASSERT_GE(d[int(code & 3)], 0.3) << "bits " << bits << ", code " << code;
+        if (bits >= 3) {
+          ASSERT_GE(d[int(code & 3)], bits == 3 ? 0.235 : 0.4) << "bits " << bits << ", code " << code;
         }
       }
     }

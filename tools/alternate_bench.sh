@@ -9,10 +9,14 @@
 # The shared clips are read from $VELA_DATA_DIR (default ../shared/data). Each run has
 # address-space randomization turned off (setarch -R, where present): with it on, runs
 # of one binary on the Intel Xeon fell into a fast and a slow group up to 30–50 % apart
-# (where its streams and stack landed), and with it off they agree to ~3 %.
+# (where its streams and stack landed), and with it off they agree to ~4 %.
 set -euo pipefail
 norandom=()
-setarch -R true 2>/dev/null && norandom=(setarch -R)
+if setarch -R true 2>/dev/null; then
+  norandom=(setarch -R)
+else
+  echo "alternate_bench.sh: setarch -R not available: runs keep address randomization (noisier)" >&2
+fi
 if [[ $# -lt 3 ]]; then
   sed -n '2,8p' "$0" >&2
   exit 2
@@ -25,7 +29,7 @@ trap 'rm -rf "$out"' EXIT
 for _ in $(seq "$rounds"); do
   i=0
   for bench in "$@"; do
-    VELA_DATA_DIR=$data "${norandom[@]}" "$bench" --benchmark_filter="$filter" --benchmark_min_time=0.05 \
+    VELA_DATA_DIR=$data ${norandom[@]+"${norandom[@]}"} "$bench" --benchmark_filter="$filter" --benchmark_min_time=0.05 \
       --benchmark_repetitions=5 --benchmark_format=csv 2>/dev/null |
       grep -E '^"(playback|crowd)' | grep -v '_mean\|_median\|_stddev\|_cv' >>"$out/$i.csv" || true
     i=$((i + 1))

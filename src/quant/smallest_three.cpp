@@ -52,12 +52,12 @@ Quatd decode_smallest_three(uint64_t code, int bits) {
   // not a store at a computed index, which a wider load after it would wait for).
   const Quatd q(dropped == 0 ? largest : kept[0], dropped == 1 ? largest : (dropped < 1 ? kept[0] : kept[1]),
                 dropped == 2 ? largest : (dropped < 2 ? kept[1] : kept[2]), dropped == 3 ? largest : kept[2]);
-  // q is unit (to rounding) unless the largest was clamped to 0: the three smallest
-  // squares of a unit quaternion sum to at most 3/4, and its code's to at most ~0.91
-  // from 4 bits up (each off by half a step at most), so only codes of 2 or 3 bits or
-  // a damaged file's have sum_squares > 1 and need normalizing. (As ACL and ozz decode
-  // it: a square root and a division fewer on every key, which the batched key decoders
-  // of the keyframe codec mostly waited on.)
+  // q is unit (to rounding) unless the largest was clamped to 0 (sum_squares > 1),
+  // which no code the encoders write from 3 bits up reaches (a unit quaternion's three
+  // smallest squares sum to at most 3/4; its 3-bit codes' to at most 17/18): only 2-bit
+  // codes and codes no encoder wrote (a damaged file's) are normalized. (As ACL and ozz
+  // decode it: a square root and a division fewer on every key, which the keyframe
+  // codec's batched key decoder mostly waited on.)
   return sum_squares > 1.0 ? normalize(q) : q;
 }
 
