@@ -99,9 +99,10 @@ inline void cross_lanes(ChainCrossings& s, size_t i) {
   if constexpr (!kConstants) return;
   // The entered key's velocity as a unit axis (x if it is zero) and an angle.
   const D angle = O::sqrt_double(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  const D axis[3] = {O::select_positive(angle, v[0] / angle, O::splat_double(1.0)),
-                     O::select_positive(angle, v[1] / angle, O::splat_double(0.0)),
-                     O::select_positive(angle, v[2] / angle, O::splat_double(0.0))};
+  const D inverse = O::splat_double(1.0) / angle;
+  const D axis[3] = {O::select_positive(angle, v[0] * inverse, O::splat_double(1.0)),
+                     O::select_positive(angle, v[1] * inverse, O::splat_double(0.0)),
+                     O::select_positive(angle, v[2] * inverse, O::splat_double(0.0))};
   const D speed = angle / O::load_double(s.frames + i);
   const D zero = O::splat_double(0.0);
   const QuatD<O> e = multiply<O>(p, {axis[0], axis[1], axis[2], zero});

@@ -22,7 +22,8 @@ namespace vela::codec {
 // decoder of velocity_chained splits it (simd/chain_crossings_impl.h in lanes).
 inline void velocity_axis_angle(const Vec3d& v, Vec3d& axis, double& angle) {
   angle = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
-  axis = angle > 0 ? Vec3d{v.x / angle, v.y / angle, v.z / angle} : Vec3d{1, 0, 0};
+  const double inverse = 1.0 / angle;
+  axis = angle > 0 ? Vec3d{v.x * inverse, v.y * inverse, v.z * inverse} : Vec3d{1, 0, 0};
 }
 
 // A rotation track at `key`: the reader has just read the key's velocity.
