@@ -19,7 +19,8 @@
 namespace vela::codec {
 
 // A rotation velocity v as a unit axis (x if it is zero) and an angle |v|, as every
-// decoder of velocity_chained splits it (simd/chain_crossings_impl.h in lanes).
+// decoder of velocity_chained splits it (simd/chain_crossings_impl.h in lanes): by one
+// division and three products, not three divisions (the lanes wait on each).
 inline void velocity_axis_angle(const Vec3d& v, Vec3d& axis, double& angle) {
   angle = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
   const double inverse = 1.0 / angle;
