@@ -97,7 +97,7 @@ inline QuatD<O> smallest_three_lanes(const SmallestThreeLanes& in, size_t i) {
   };
   const QuatD<O> q = {at(0, largest, kept[0]), at(1, largest, at(0, kept[0], kept[1])),
                       at(2, largest, at(3, kept[2], kept[1])), at(3, largest, kept[2])};
-  // Normalized only where sum_squares > 1 (2-bit codes, or codes no encoder wrote:
+  // Normalized only where sum_squares > 1 (some 2-bit codes, codes no encoder wrote:
   // quant::decode_smallest_three), and computed only if a lane needs it.
   if (!O::any_less_double(one, sum_squares)) return q;
   const QuatD<O> n = normalized<O>(q);

@@ -7,9 +7,9 @@
 #   tools/alternate_bench.sh '^playback/sequential_table/13_07/' 3 old/bench/vela_bench build/perf/bench/vela_bench
 #
 # The shared clips are read from $VELA_DATA_DIR (default ../shared/data). Each run has
-# address-space randomization turned off (setarch -R, where present): with it on, runs
-# of one binary on the Intel Xeon fell into a fast and a slow group up to 30–50 % apart
-# (where its streams and stack landed), and with it off they agree to ~4 %.
+# address-space randomization turned off (setarch -R, where present): with it on, a
+# build's fastest runs on the Intel Xeon moved by 30–50 % from one stretch of time to
+# the next (where its streams and stack landed), and with it off they agree to ~4 %.
 set -euo pipefail
 norandom=()
 if setarch -R true 2>/dev/null; then

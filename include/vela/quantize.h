@@ -53,7 +53,7 @@ Vec3d decode_octahedral(OctCode code, int bits);  // unit length
 // Smallest three (Fiedler): 2 bits for the dropped component's index, then three
 // components in [-1/√2, 1/√2] with `bits` each. Total 2 + 3·bits (bits ≤ 20).
 // Rotation error <= √6/h (first order). Decoded unit to rounding (normalized only
-// when the kept squares sum past 1: 2-bit codes, or codes no encoder wrote).
+// when the kept squares sum past 1: some 2-bit codes, codes no encoder wrote).
 uint64_t encode_smallest_three(Quatd q, int bits);
 Quatd decode_smallest_three(uint64_t code, int bits);
 // Same code layout and decoder; tries the 3x3x3 neighbouring codes and keeps the

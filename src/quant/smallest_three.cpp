@@ -54,8 +54,8 @@ Quatd decode_smallest_three(uint64_t code, int bits) {
                 dropped == 2 ? largest : (dropped < 2 ? kept[1] : kept[2]), dropped == 3 ? largest : kept[2]);
   // q is unit (to rounding) unless the largest was clamped to 0 (sum_squares > 1),
   // which no code the encoders write from 3 bits up reaches (a unit quaternion's three
-  // smallest squares sum to at most 3/4; its 3-bit codes' to at most 17/18): only 2-bit
-  // codes and codes no encoder wrote (a damaged file's) are normalized. (As ACL and ozz
+  // smallest squares sum to at most 3/4; its 3-bit codes' to at most 17/18): only some
+  // 2-bit codes and codes no encoder wrote (a damaged file's) are normalized. (As ACL and ozz
   // decode it: a square root and a division fewer on every key, which the keyframe
   // codec's batched key decoder mostly waited on.)
   return sum_squares > 1.0 ? normalize(q) : q;
