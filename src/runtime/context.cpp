@@ -240,6 +240,14 @@ void bind_streams(Context::State& s, const CompressedClip& clip, Variant variant
   bind_kernel_args(s, clip);
 }
 
+// How many of `views` a key batch of type Batch takes.
+template <class Batch>
+size_t taken_by(const std::vector<codec::TrackView>& views) {
+  size_t count = 0;
+  for (const codec::TrackView& view : views) count += Batch::takes(view) ? 1 : 0;
+  return count;
+}
+
 // What a decoding context keeps per track: the validated views, each track's last
 // segment, the cursors of its chained tracks, their crossing queue, the seek index.
 void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_index) {
@@ -251,23 +259,15 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   give_cursor_slots(s.views.translation, s.translation_caches, s.translation_chains);
   give_cursor_slots(s.views.scale, s.scale_caches, s.scale_chains);
   s.crossings = std::make_unique<ChainCrossingBatch>(s.rotation_chains.size());
-  // The tracks the batches take, marked in their caches; then the batches, sized for
-  // them (translations and scales are flushed one channel at a time), prepare them.
-  size_t rotations = 0, translations = 0, scales = 0;
-  const auto mark = [](bool taken, auto& cache, size_t& count) {
-    if (!taken) return;
-    cache.batch_track = 0;
-    ++count;
-  };
-  for (size_t j = 0; j < s.joints; ++j) {
-    mark(RotationKeyBatch::takes(s.views.rotation[j]), s.rotation_caches[j], rotations);
-    mark(VectorKeyBatch::takes(s.views.translation[j]), s.translation_caches[j], translations);
-    mark(VectorKeyBatch::takes(s.views.scale[j]), s.scale_caches[j], scales);
-  }
+  // The batches, sized for the tracks they take (translations and scales are flushed
+  // one channel at a time), then those tracks prepared, their numbers in their caches.
+  const size_t rotations = taken_by<RotationKeyBatch>(s.views.rotation);
+  const size_t translations = taken_by<VectorKeyBatch>(s.views.translation);
+  const size_t scales = taken_by<VectorKeyBatch>(s.views.scale);
   s.rotation_keys = std::make_unique<RotationKeyBatch>(rotations, rotations);
   s.vector_keys = std::make_unique<VectorKeyBatch>(std::max(translations, scales), translations + scales);
   const auto prepare = [](auto& batch, const codec::TrackView& view, auto& cache) {
-    if (cache.batch_track != kNotBatched) cache.batch_track = batch.prepare(view);
+    if (batch.takes(view)) cache.batch_track = batch.prepare(view);
   };
   for (size_t j = 0; j < s.joints; ++j) {
     prepare(*s.rotation_keys, s.views.rotation[j], s.rotation_caches[j]);
