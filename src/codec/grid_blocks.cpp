@@ -22,16 +22,23 @@ uint64_t block_bits(const BlockWidths& w, uint32_t keys) {
 }
 
 // The flag is read first: a short last block need not hold a fresh header's bits.
-BlockWidths read_widths(const quant::BitReader& in, uint64_t at) {
-  BlockWidths w;
+// (Into `w` member by member: a BlockWidths returned by value was assembled in
+// single-byte stores and read back in one 8-byte load that waited for them, on the
+// path of every block a decoder enters.)
+void read_widths(const quant::BitReader& in, uint64_t at, BlockWidths& w) {
   const uint64_t flags = in.read(at, 1 + kCoarseningBits);  // fresh, then the coarsening
   w.fresh = (flags & 1) != 0;
   w.coarsening = uint8_t(flags >> 1);
   const uint64_t packed = in.read(at + 1 + kCoarseningBits, (w.fresh ? 6 : 3) * kWidthBits);
   for (int c = 0; c < 3; ++c) {
     w.change[c] = uint8_t((packed >> (kWidthBits * c)) & 31);
-    if (w.fresh) w.first[c] = uint8_t((packed >> (kWidthBits * (3 + c))) & 31);
+    w.first[c] = w.fresh ? uint8_t((packed >> (kWidthBits * (3 + c))) & 31) : 0;
   }
+}
+
+BlockWidths read_widths(const quant::BitReader& in, uint64_t at) {
+  BlockWidths w;
+  read_widths(in, at, w);
   return w;
 }
 
@@ -227,8 +234,7 @@ Reader::Reader(const TrackView& view, const Layout& layout, uint32_t block, uint
   start_block();
 }
 
-Reader::Fields Reader::fields_of(const BlockWidths& w, bool first_key) {
-  Fields f;
+void Reader::set_fields(Fields& f, const BlockWidths& w, bool first_key) {
   int shift = 0;
   for (int c = 0; c < 3; ++c) {
     const int width = w.width(first_key, c);
@@ -240,7 +246,6 @@ Reader::Fields Reader::fields_of(const BlockWidths& w, bool first_key) {
     shift += width;
   }
   f.total = shift;
-  return f;
 }
 
 Vector Reader::next_wide(const Fields& f, bool absolute) {
@@ -270,13 +275,13 @@ uint32_t Reader::block_end() const { return block_ * kChainedBlockKeys + l_.keys
 void Reader::start_block() {
   if (block_ >= l_.blocks)
     throw Error("decode: velocity-chained track: key " + std::to_string(key_) + " has no block");
-  widths_ = read_widths(in_, block_at_);
+  read_widths(in_, block_at_, widths_);
   step_ = block_step(l_.step, widths_.coarsening);
   at_ = block_at_ + uint64_t(widths_.header_bits());
   block_first_ = block_ * kChainedBlockKeys;
   block_end_ = block_end();
-  first_fields_ = fields_of(widths_, true);
-  change_fields_ = fields_of(widths_, false);
+  set_fields(first_fields_, widths_, true);
+  set_fields(change_fields_, widths_, false);
 }
 
 // A block that does not start afresh continues from the last value, on its own grid.

@@ -132,7 +132,10 @@ class Reader {
     uint64_t mask[3] = {0, 0, 0};
     int64_t bias[3] = {0, 0, 0};
   };
-  static Fields fields_of(const BlockWidths& w, bool first_key);
+  // (Written member by member into `f`: a Fields built aside and copied in was stored
+  // in narrow pieces and read back in 16-byte loads, each waiting for those stores to
+  // reach the cache, four times a block.)
+  static void set_fields(Fields& f, const BlockWidths& w, bool first_key);
   Vector next_wide(const Fields& f, bool absolute);  // fields of more than 56 bits
 
   uint32_t block_end() const;
