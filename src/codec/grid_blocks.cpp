@@ -22,17 +22,19 @@ uint64_t block_bits(const BlockWidths& w, uint32_t keys) {
 }
 
 // The flag is read first: a short last block need not hold a fresh header's bits.
+// Both reads come before `w` is written (a read that throws leaves it as it was).
 // (Into `w` member by member: a BlockWidths returned by value was assembled in
 // single-byte stores and read back in one 8-byte load that waited for them, on the
 // path of every block a decoder enters.)
 void read_widths(const quant::BitReader& in, uint64_t at, BlockWidths& w) {
   const uint64_t flags = in.read(at, 1 + kCoarseningBits);  // fresh, then the coarsening
-  w.fresh = (flags & 1) != 0;
+  const bool fresh = (flags & 1) != 0;
+  const uint64_t packed = in.read(at + 1 + kCoarseningBits, (fresh ? 6 : 3) * kWidthBits);
+  w.fresh = fresh;
   w.coarsening = uint8_t(flags >> 1);
-  const uint64_t packed = in.read(at + 1 + kCoarseningBits, (w.fresh ? 6 : 3) * kWidthBits);
   for (int c = 0; c < 3; ++c) {
     w.change[c] = uint8_t((packed >> (kWidthBits * c)) & 31);
-    w.first[c] = w.fresh ? uint8_t((packed >> (kWidthBits * (3 + c))) & 31) : 0;
+    w.first[c] = fresh ? uint8_t((packed >> (kWidthBits * (3 + c))) & 31) : 0;
   }
 }
 
@@ -234,6 +236,9 @@ Reader::Reader(const TrackView& view, const Layout& layout, uint32_t block, uint
   start_block();
 }
 
+// (Member by member into the reader's own: a Fields returned by value was built on
+// the stack in narrow stores and copied in by 16-byte loads, each waiting for those
+// stores to reach the cache, for both of a block's Fields.)
 void Reader::set_fields(Fields& f, const BlockWidths& w, bool first_key) {
   int shift = 0;
   for (int c = 0; c < 3; ++c) {

@@ -132,9 +132,8 @@ class Reader {
     uint64_t mask[3] = {0, 0, 0};
     int64_t bias[3] = {0, 0, 0};
   };
-  // (Written member by member into `f`: a Fields built aside and copied in was stored
-  // in narrow pieces and read back in 16-byte loads, each waiting for those stores to
-  // reach the cache, four times a block.)
+  // Sets every member of `f` for a key of a block of widths `w` (its first key or
+  // the others).
   static void set_fields(Fields& f, const BlockWidths& w, bool first_key);
   Vector next_wide(const Fields& f, bool absolute);  // fields of more than 56 bits
 
