@@ -51,8 +51,8 @@ bool animated_channel(const std::vector<TrackHeader>& tracks) {
 
 // Calls load(j) for every real joint whose lane in (frame0, frame1) is stale, unless
 // `fresh` shows there is none, then finish() (what the loads queued); then updates
-// `fresh`. (The two are taken by reference: a named lambda copied in had its
-// captures stored in pieces and read back whole, the load waiting for those stores.)
+// `fresh`. (The two are taken by reference: passed by value, the table refresh's
+// lambda was built in 8-byte stores and copied by 16-byte loads waiting for them.)
 template <class Load, class Finish>
 void refresh_channel(Context::State& s, FreshFrames& fresh, const int32_t* frame0, const int32_t* frame1,
                      int32_t frame, Load&& load, Finish&& finish) {
