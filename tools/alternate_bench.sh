@@ -8,8 +8,9 @@
 #
 # The shared clips are read from $VELA_DATA_DIR (default ../shared/data). Each run has
 # address-space randomization turned off (setarch -R, where present): with it on, a
-# build's fastest runs on the Intel Xeon moved by 30–50 % from one stretch of time to
-# the next (where its streams and stack landed), and with it off they agree to ~4 %.
+# build's fastest runs on the Intel Xeon once moved by 30–50 % from one stretch of time
+# to the next, and with it off six runs in a row agreed to ~4 % (bench/HISTORY.md; the
+# host's load changes too, so alternate builds and keep the fastest round either way).
 set -euo pipefail
 norandom=()
 if setarch -R true 2>/dev/null; then
