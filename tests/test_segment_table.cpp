@@ -42,10 +42,10 @@ constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx
 constexpr Codec kCodecs[] = {Codec::velocity, Codec::velocity_chained, Codec::expmap, Codec::keyframe};
 
 // Every stream the variant reads, of every joint's lanes, and frame0 hold the same
-// bits: the poses could agree while a lane's frames differ (refreshed on every call,
-// say). frame1 too, or (a frame step leaves it behind: runtime/context.cpp, step_row)
-// at most frame0, so that the lane reads as stale for every frame until a search
-// copies it whole.
+// bits as those of `plain`, a context that searched every lane: the poses could agree
+// while a lane's frames differ (refreshed on every call, say). frame1 too, or (a frame
+// step leaves it behind: runtime/context.cpp, step_row) at most frame0, so that the lane
+// reads as stale for every frame until a search copies it whole.
 bool same_lanes(Context& tabled, Context& plain) {
   const Context::State &x = tabled.state(), &y = plain.state();
   const auto same = [&](const void* p, const void* q) { return std::memcmp(p, q, x.joints * 4) == 0; };
@@ -106,7 +106,7 @@ std::vector<Variant> variants_of(Codec codec) {
 void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<Variant>& variants,
                                  const std::string& what) {
   const std::vector<double> times = access_pattern(clip, uint32_t(clip.num_joints()));
-  std::vector<Transformf> with(clip.num_joints()), without(clip.num_joints());
+  std::vector<Transformf> with(clip.num_joints()), without(clip.num_joints()), by_search(clip.num_joints());
   for (const Isa isa : kIsas) {
     if (!isa_supported(isa)) continue;
     for (const Variant variant : variants) {
@@ -114,6 +114,7 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
       const SegmentTable table(clip, variant);
       Context tabled(table, isa);
       Context plain(clip, variant, isa);
+      Context searched(clip, variant, isa);  // reset before every sample: every lane searched
       size_t stepped_behind = 0;
       ASSERT_EQ(tabled.state().table, &table.rows()) << where;  // (the table in use, not ignored)
       ASSERT_TRUE(tabled.state().views.rotation.empty() && tabled.state().rotation_caches.empty() &&
@@ -122,10 +123,15 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
       for (const double t : times) {
         sample(tabled, t, with);
         sample(plain, t, without);
+        searched.reset();
+        sample(searched, t, by_search);
         ASSERT_TRUE(same_bits(with, without)) << where << " t=" << t;
-        ASSERT_TRUE(same_lanes(tabled, plain)) << where << " t=" << t;
-        ASSERT_TRUE(windows_match_lanes(tabled, plain)) << where << " t=" << t;
-        ASSERT_TRUE(windows_match_lanes(plain, plain)) << where << " t=" << t;
+        ASSERT_TRUE(same_bits(without, by_search)) << where << " t=" << t;
+        ASSERT_TRUE(same_lanes(tabled, searched)) << where << " t=" << t;
+        // (A decoding context playing forward also steps its lanes, from segments decoded
+        // ahead, and leaves their frame1 behind until it leaves them: runtime/ahead_steps.h.)
+        ASSERT_TRUE(windows_match_lanes(tabled, searched)) << where << " t=" << t;
+        ASSERT_TRUE(windows_match_lanes(plain, searched)) << where << " t=" << t;
         stepped_behind = std::max(stepped_behind, lanes_behind(tabled));
       }
       // Playing forward stepped onto key frames without searching the lanes, and left

@@ -8,7 +8,9 @@
 #include <utility>
 #include <vector>
 
+#include "runtime/ahead_steps.h"
 #include "runtime/chain_crossings.h"
+#include "runtime/constant_width.h"
 #include "runtime/context_state.h"
 #include "runtime/key_batch.h"
 #include "runtime/lane_writers.h"
@@ -111,22 +113,22 @@ template <size_t kWidth>
 }
 
 // Calls copy(width) with `width`, the rows' width, as a constant, so that the copies are
-// unrolled: the widths of runtime/segment_table.cpp's rows.
+// unrolled: the widths of runtime/segment_table.cpp's rows (slerp180, onlerp and nlerp 9,
+// straightforward 8; expmap, translations and scales 6).
 template <class Copy>
 void with_row_width(size_t width, Copy copy) {
-  switch (width) {
-    case 9:  // slerp180, onlerp, nlerp
-      return copy(std::integral_constant<size_t, 9>{});
-    case 8:  // straightforward
-      return copy(std::integral_constant<size_t, 8>{});
-    default:  // expmap, translations, scales
-      return copy(std::integral_constant<size_t, 6>{});
-  }
+  with_constant_width<9, 8, 6>(width, copy);
 }
 
 // Playing forward up to this many frames past the end of the fresh window, the rows
-// are copied from the frame steps; further (a jump), the lanes are searched.
+// are copied from the frame steps (of a SegmentTable, or decoded ahead); further (a
+// jump), the lanes are searched.
 constexpr int32_t kMaxSteppedFrames = 4;
+
+bool stepping_forward(const FreshFrames& fresh, uint32_t frame) {
+  const int32_t past_end = int32_t(frame) - fresh.until;
+  return fresh.from < fresh.until && past_end >= 0 && past_end < kMaxSteppedFrames;
+}
 
 // Playing forward onto or just past the frame where the fresh window ends, the stale
 // lanes are the tracks with a segment begun at one of the key frames from the
@@ -137,9 +139,7 @@ constexpr int32_t kMaxSteppedFrames = 4;
 // False (nothing done) for any other frame.
 bool step_past_window_end(FreshFrames& fresh, int32_t* frame0, const TableChannel& channel,
                           const std::vector<float*>& lanes, uint32_t frame) {
-  const int32_t past_end = int32_t(frame) - fresh.until;
-  const bool near_end = fresh.from < fresh.until && past_end >= 0 && past_end < kMaxSteppedFrames;
-  if (!near_end || channel.step_frames.empty()) return false;
+  if (!stepping_forward(fresh, frame) || channel.step_frames.empty()) return false;
   const std::vector<TableChannel::StepFrame>& steps = channel.step_frames;
   const auto is_until_entry = [&](uint32_t at) {
     return size_t(at) + 1 < steps.size() && steps[at].frame == fresh.until;
@@ -277,6 +277,13 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   }
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
+  const Codec codec = s.clip->codec;
+  s.rotation_ahead = std::make_unique<AheadSteps<RotationSegment>>(s.views.rotation, s.rotation_caches,
+                                                                   s.rotation, codec, s.num_samples);
+  s.translation_ahead = std::make_unique<AheadSteps<VectorSegment>>(s.views.translation, s.translation_caches,
+                                                                    s.translation, codec, s.num_samples);
+  s.scale_ahead = std::make_unique<AheadSteps<VectorSegment>>(s.views.scale, s.scale_caches, s.scale, codec,
+                                                              s.num_samples);
 }
 
 // Throws unless `isa` runs here.
@@ -319,6 +326,9 @@ void Context::State::invalidate() {
   for (auto* chains : {&translation_chains, &scale_chains})
     for (auto& chain : *chains) chain.reset();
   fresh_rotation = fresh_translation = fresh_scale = FreshFrames{};
+  if (rotation_ahead) rotation_ahead->reset();  // (a table context has none)
+  for (auto* ahead : {translation_ahead.get(), scale_ahead.get()})
+    if (ahead) ahead->reset();
 }
 
 void Context::State::prepare_from_table(uint32_t frame) {
@@ -369,11 +379,21 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
     fetch_rotation(view, bind[j].rotation, lookup_frame, cache);
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
-  refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, refresh_rotation,
-                  flush_queued);
+  // Playing forward, from the segments decoded ahead; else (disarming them) refreshed.
+  const auto stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {
+    if (fresh.contains(frame)) return true;
+    if (stepping_forward(fresh, lookup_frame) && ahead.step(fresh, caches, batch, *kernels, frame))
+      return true;
+    ahead.disarm(caches);
+    return false;
+  };
+  if (!stepped(*rotation_ahead, fresh_rotation, rotation_caches, *rotation_keys))
+    refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, refresh_rotation,
+                    flush_queued);
   const auto refresh_vectors = [&](FreshFrames& fresh, VectorStore& store,
                                    const std::vector<codec::TrackView>& tracks,
-                                   std::vector<VectorCache>& caches, auto bind_of) {
+                                   std::vector<VectorCache>& caches, auto bind_of, auto& ahead) {
+    if (stepped(ahead, fresh, caches, *vector_keys)) return;
     refresh_channel(
         *this, fresh, store.frame0, store.frame1, frame,
         [&](size_t j) {
@@ -389,9 +409,11 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
         },
         [&] { vector_keys->flush(*kernels, store); });
   };
-  refresh_vectors(fresh_translation, translation, views.translation, translation_caches,
-                  [&](size_t j) { return bind[j].translation; });
-  refresh_vectors(fresh_scale, scale, views.scale, scale_caches, [&](size_t j) { return bind[j].scale; });
+  refresh_vectors(
+      fresh_translation, translation, views.translation, translation_caches,
+      [&](size_t j) { return bind[j].translation; }, *translation_ahead);
+  refresh_vectors(
+      fresh_scale, scale, views.scale, scale_caches, [&](size_t j) { return bind[j].scale; }, *scale_ahead);
 }
 
 Context::Context(const CompressedClip& clip) : Context(clip, clip.variant, default_isa()) {}

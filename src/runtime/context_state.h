@@ -22,6 +22,8 @@ namespace runtime {
 class ChainCrossingBatch;
 template <class Segment>
 class KeyBatch;
+template <class Segment>
+class AheadSteps;
 
 // 64-byte aligned bytes, freed with the matching aligned delete.
 struct AlignedDelete {
@@ -37,8 +39,10 @@ inline int32_t stream_frame(uint32_t frame) {
 }
 
 // Writable views of one track kind's streams (the kernels get const views). A
-// SegmentTable context's frame1 may be behind (step_row, runtime/context.cpp): only a
-// refresh's find_stale and frame_window may read it.
+// SegmentTable context's frame1 may be behind (step_row, runtime/context.cpp), and a
+// decoding context's while it steps from segments decoded ahead (runtime/ahead_steps.h,
+// which writes it back before any search): only a refresh's find_stale and frame_window
+// may read it.
 struct RotationStore {
   float* a[4];
   float* b[4];
@@ -57,9 +61,9 @@ struct VectorStore {
 
 // The frames [from, until) for which no lane of a channel is stale: the
 // intersection of its lanes' [frame0, frame1), recomputed after each refresh (from a
-// SegmentTable, moved on by each frame step instead, whose lanes' frame1 is then
-// behind: runtime/context.cpp, step_row). A frame inside it needs no search (on a
-// 24 Hz clip played at 60 Hz, most poses).
+// SegmentTable or segments decoded ahead, moved on by each frame step instead, whose
+// lanes' frame1 is then behind: runtime/context.cpp, step_row; runtime/ahead_steps.h). A
+// frame inside it needs no search (on a 24 Hz clip played at 60 Hz, most poses).
 struct FreshFrames {
   int32_t from = 1, until = 0;  // empty: stale for every frame
   uint32_t until_step = 0;      // from a SegmentTable: the step_frames entry at `until`, if known
@@ -104,6 +108,10 @@ struct Context::State {
   // after the other).
   std::unique_ptr<runtime::KeyBatch<RotationSegment>> rotation_keys;
   std::unique_ptr<runtime::KeyBatch<VectorSegment>> vector_keys;
+  // Playing forward, each channel's lanes stepped from segments decoded ahead (where a
+  // KeyBatch decodes every animated track of it).
+  std::unique_ptr<runtime::AheadSteps<RotationSegment>> rotation_ahead;
+  std::unique_ptr<runtime::AheadSteps<VectorSegment>> translation_ahead, scale_ahead;
 
   // Sets args.frame/frac for `time` and refreshes every stale lane: inline up to the
   // check that none is (most poses), so that the kernel's inputs are ready soon.

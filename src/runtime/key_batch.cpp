@@ -2,12 +2,16 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <limits>
+#include <span>
+#include <utility>
 
 #include "codec/chain_math.h"
 #include "codec/codecs.h"
 #include "quant/checks.h"
 #include "runtime/lane_writers.h"
+#include "runtime/segment_table_rows.h"
 #include "vela/error.h"
 
 namespace vela::runtime {
@@ -44,7 +48,8 @@ bool within(int bits, int lo, int hi) { return bits >= lo && bits <= hi; }
 // components in index order; the bits above them are ignored) into lane l, its
 // fields' constants track.[0]'s.
 template <class Track>
-void stage_smallest_three(simd::SmallestThreeLanes& lanes, size_t l, uint64_t code, const Track& track) {
+[[gnu::always_inline]] inline void stage_smallest_three(simd::SmallestThreeLanes& lanes, size_t l,
+                                                        uint64_t code, const Track& track) {
   lanes.code[l] = code;
   lanes.bits[l] = track.bits[0];
   lanes.half[l] = track.scale[0];
@@ -77,7 +82,8 @@ uint64_t key_offset(const codec::TrackView& view, uint32_t key) {
 
 // As codec::decode_keyframe_key reads the segment's two keys.
 template <class Track>
-void stage(simd::KeyframeKeys& lanes, size_t l, const Track& track, uint32_t key) {
+[[gnu::always_inline]] inline void stage(simd::KeyframeKeys& lanes, size_t l, const Track& track,
+                                         uint32_t key) {
   const codec::TrackView& view = *track.view;
   const int code_bits = int(2 + 3 * track.bits[0]);
   const quant::BitReader in = view.reader();
@@ -88,7 +94,8 @@ void stage(simd::KeyframeKeys& lanes, size_t l, const Track& track, uint32_t key
 
 // As codec::decode_velocity_key reads the key: pose, axis u and v, angle.
 template <class Track>
-void stage(simd::VelocityKeys& lanes, size_t l, const Track& track, uint32_t key) {
+[[gnu::always_inline]] inline void stage(simd::VelocityKeys& lanes, size_t l, const Track& track,
+                                         uint32_t key) {
   const codec::TrackView& view = *track.view;
   const quant::BitReader in = view.reader();
   const uint64_t offset = key_offset(view, key), pose_bits = 2 + 3 * track.bits[0];
@@ -107,7 +114,8 @@ void stage(simd::VelocityKeys& lanes, size_t l, const Track& track, uint32_t key
 // As codec::expmap_key (read_log) and codec::decode_vector (read_value) read the
 // segment's two keys: three range fields each.
 template <class Track>
-void stage(simd::VectorKeys& lanes, size_t l, const Track& track, uint32_t key) {
+[[gnu::always_inline]] inline void stage(simd::VectorKeys& lanes, size_t l, const Track& track,
+                                         uint32_t key) {
   const codec::TrackView& view = *track.view;
   const quant::BitReader in = view.reader();
   const int total = int(track.bits[0] + track.bits[1] + track.bits[2]);
@@ -159,6 +167,58 @@ void write(const simd::VectorKeys& lanes, size_t l, size_t joint, VectorStore& o
   }
 }
 
+// A batch's results, lanes [0, kKeyLanes) of `lanes`, into lanes [at, at + kKeyLanes)
+// of `out` as whole vectors (the streams write() writes; a run's lanes past its count
+// are computed and ignored: runtime/ahead_steps.h).
+void copy_lanes(float* to, const float* from) { std::memcpy(to, from, simd::kKeyLanes * sizeof(float)); }
+
+void write_run(const simd::KeyframeKeys& lanes, size_t at, RotationStore& out) {
+  for (int c = 0; c < 4; ++c) {
+    copy_lanes(out.a[c] + at, lanes.a[c]);
+    copy_lanes(out.b[c] + at, lanes.b[c]);
+  }
+}
+
+void write_run(const simd::VelocityKeys& lanes, size_t at, RotationStore& out) {
+  for (int c = 0; c < 4; ++c) {
+    copy_lanes(out.a[c] + at, lanes.a[c]);
+    copy_lanes(out.b[c] + at, lanes.b[c]);
+  }
+  for (int c = 0; c < 3; ++c) copy_lanes(out.c[c] + at, lanes.c[c]);
+  copy_lanes(out.rate + at, lanes.rate);
+}
+
+void write_run(const simd::VectorKeys& lanes, size_t at, RotationStore& out) {  // expmap
+  for (int c = 0; c < 3; ++c) {
+    copy_lanes(out.c[c] + at, lanes.v0[c]);
+    copy_lanes(out.d[c] + at, lanes.delta[c]);
+  }
+}
+
+void write_run(const simd::VectorKeys& lanes, size_t at, VectorStore& out) {
+  for (int c = 0; c < 3; ++c) {
+    copy_lanes(out.value[c] + at, lanes.v0[c]);
+    copy_lanes(out.velocity[c] + at, lanes.delta[c]);
+  }
+}
+
+// The streams write() and write_run() write, as lane_streams() indices.
+std::vector<uint8_t> rotation_streams_written(Codec codec) {
+  switch (codec) {
+    case Codec::keyframe:  // a, b; rate (from the frames)
+      return {kSlotA,     kSlotA + 1, kSlotA + 2, kSlotA + 3, kSlotB,
+              kSlotB + 1, kSlotB + 2, kSlotB + 3, kSlotRate};
+    case Codec::velocity:  // a, b, c, rate
+      return {kSlotA,     kSlotA + 1, kSlotA + 2, kSlotA + 3, kSlotB,     kSlotB + 1,
+              kSlotB + 2, kSlotB + 3, kSlotC,     kSlotC + 1, kSlotC + 2, kSlotRate};
+    case Codec::expmap:  // c = v0, d = delta
+      return {kSlotC, kSlotC + 1, kSlotC + 2, kSlotD, kSlotD + 1, kSlotD + 2};
+    case Codec::velocity_chained:
+      break;
+  }
+  return {};
+}
+
 // (A key's fields are read at once: 64 bits at most together.)
 bool range_fields_within(const codec::TrackView& view) {
   const int b0 = view.header.bits[0], b1 = view.header.bits[1], b2 = view.header.bits[2];
@@ -194,6 +254,14 @@ bool KeyBatch<Segment>::takes(const codec::TrackView& view) {
 }
 
 template <class Segment>
+std::vector<uint8_t> KeyBatch<Segment>::written_streams(Codec codec) {
+  if constexpr (std::is_same_v<Segment, RotationSegment>)
+    return rotation_streams_written(codec);
+  else  // value, velocity
+    return codec == Codec::velocity_chained ? std::vector<uint8_t>{} : std::vector<uint8_t>{0, 1, 2, 3, 4, 5};
+}
+
+template <class Segment>
 uint32_t KeyBatch<Segment>::prepare(const codec::TrackView& view) {
   // (Its widths index the tables of inverses, and it reads the params takes() checked.)
   if (!takes(view)) throw Error("internal: a key batch was given a track it does not take");
@@ -213,36 +281,73 @@ uint32_t KeyBatch<Segment>::prepare(const codec::TrackView& view) {
   return uint32_t(tracks_.size() - 1);
 }
 
-template <class Segment>
+// (Its loop stages a key a lane, the most frequent work of a refill: stage() is inlined
+// into it.) One set of lanes per thread and kind, hot in cache whichever Context runs (lanes
+// past a batch's count hold what an earlier batch left, or zeros: computed and ignored).
 template <class Lanes>
-void KeyBatch<Segment>::flush_as(void (*decode)(Lanes&), Store& out) {
-  // One per thread and kind of lanes, hot in cache whichever Context runs (lanes
-  // past `count` hold what an earlier batch left, or zeros: computed and ignored).
+Lanes& thread_lanes() {
   static thread_local Lanes lanes{};
-  try {
-    for (size_t begin = 0; begin < pending_.size(); begin += simd::kKeyLanes) {
-      lanes.count = std::min(simd::kKeyLanes, pending_.size() - begin);
-      for (size_t l = 0; l < lanes.count; ++l) {
-        const Pending& p = pending_[begin + l];
-        stage(lanes, l, tracks_[p.track], p.key);
-      }
-      decode(lanes);
-      for (size_t l = 0; l < lanes.count; ++l) {
-        const Pending& p = pending_[begin + l];
-        const codec::TrackView& view = *tracks_[p.track].view;
-        write(lanes, l, p.joint, out);
-        const uint32_t frame0 = view.frames[p.key], frame1 = view.frames[p.key + 1];
-        // (A validated clip's key frames increase up to its last frame,
-        // runtime::validated_track_views: frame1 is never kForever here.)
-        if constexpr (std::is_same_v<Lanes, simd::KeyframeKeys>)
-          out.rate[p.joint] = keyframe_rate(frame0, frame1);
-        out.frame0[p.joint] = stream_frame(frame0);
-        out.frame1[p.joint] = stream_frame(frame1);
-        p.segment->key = p.key;
-        p.segment->frame0 = frame0;
-        p.segment->frame1 = frame1;
-      }
+  return lanes;
+}
+
+template <class Segment>
+template <class Lanes, class At, class Written>
+void KeyBatch<Segment>::decode_batches(void (*decode)(Lanes&), size_t count, At at, Written written) {
+  Lanes& lanes = thread_lanes<Lanes>();
+  for (size_t begin = 0; begin < count; begin += simd::kKeyLanes) {
+    lanes.count = std::min(simd::kKeyLanes, count - begin);
+    for (size_t l = 0; l < lanes.count; ++l) {
+      const auto [track, key] = at(begin + l);
+      stage(lanes, l, tracks_[track], key);
     }
+    decode(lanes);
+    written(lanes, begin);
+  }
+}
+
+template <class Segment>
+template <class Run>
+void KeyBatch<Segment>::with_decoder(const simd::KernelTable& kernels, uint32_t track, Run run) {
+  if constexpr (std::is_same_v<Segment, VectorSegment>) {
+    run(kernels.decode_vector_keys);
+  } else {
+    switch (tracks_[track].view->codec) {  // (a clip's tracks are all of its codec)
+      case Codec::keyframe:
+        return run(kernels.decode_keyframe_keys);
+      case Codec::velocity:
+        return run(kernels.decode_velocity_keys);
+      case Codec::expmap:
+        return run(kernels.decode_expmap_keys);
+      case Codec::velocity_chained:  // (takes() takes no track of it)
+        throw Error("internal: a key batch was given a velocity_chained track");
+    }
+  }
+}
+
+template <class Segment>
+void KeyBatch<Segment>::flush(const simd::KernelTable& kernels, Store& out) {
+  if (pending_.empty()) return;
+  try {
+    with_decoder(kernels, pending_.front().track, [&](auto decode) {
+      const auto at = [&](size_t i) { return std::pair{pending_[i].track, pending_[i].key}; };
+      decode_batches(decode, pending_.size(), at, [&](const auto& lanes, size_t begin) {
+        for (size_t l = 0; l < lanes.count; ++l) {
+          const Pending& p = pending_[begin + l];
+          const codec::TrackView& view = *tracks_[p.track].view;
+          write(lanes, l, p.joint, out);
+          const uint32_t frame0 = view.frames[p.key], frame1 = view.frames[p.key + 1];
+          // (A validated clip's key frames increase up to its last frame,
+          // runtime::validated_track_views: frame1 is never kForever here.)
+          if constexpr (std::is_same_v<std::decay_t<decltype(lanes)>, simd::KeyframeKeys>)
+            out.rate[p.joint] = keyframe_rate(frame0, frame1);
+          out.frame0[p.joint] = stream_frame(frame0);
+          out.frame1[p.joint] = stream_frame(frame1);
+          p.segment->key = p.key;
+          p.segment->frame0 = frame0;
+          p.segment->frame1 = frame1;
+        }
+      });
+    });
   } catch (...) {
     abandon();
     throw;
@@ -251,22 +356,22 @@ void KeyBatch<Segment>::flush_as(void (*decode)(Lanes&), Store& out) {
 }
 
 template <class Segment>
-void KeyBatch<Segment>::flush(const simd::KernelTable& kernels, Store& out) {
-  if (pending_.empty()) return;
-  if constexpr (std::is_same_v<Segment, VectorSegment>) {
-    flush_as(kernels.decode_vector_keys, out);
-  } else {
-    switch (tracks_[pending_.front().track].view->codec) {  // (a clip's tracks are all of its codec)
-      case Codec::keyframe:
-        return flush_as(kernels.decode_keyframe_keys, out);
-      case Codec::velocity:
-        return flush_as(kernels.decode_velocity_keys, out);
-      case Codec::expmap:
-        return flush_as(kernels.decode_expmap_keys, out);
-      case Codec::velocity_chained:
-        abandon();  // (takes() takes no track of it)
-    }
-  }
+void KeyBatch<Segment>::decode_run(const simd::KernelTable& kernels, const uint32_t* tracks,
+                                   const uint32_t* keys, size_t count, Store& out) {
+  if (count == 0) return;
+  with_decoder(kernels, tracks[0], [&](auto decode) {
+    const auto at = [&](size_t i) { return std::pair{tracks[i], keys[i]}; };
+    decode_batches(decode, count, at, [&](const auto& lanes, size_t begin) {
+      write_run(lanes, begin, out);
+      for (size_t l = 0; l < lanes.count; ++l) {
+        const std::span<const uint32_t> frames = tracks_[tracks[begin + l]].view->frames;
+        const uint32_t key = keys[begin + l], frame0 = frames[key];
+        if constexpr (std::is_same_v<std::decay_t<decltype(lanes)>, simd::KeyframeKeys>)
+          out.rate[begin + l] = keyframe_rate(frame0, frames[key + 1]);
+        out.frame0[begin + l] = stream_frame(frame0);
+      }
+    });
+  });
 }
 
 template class KeyBatch<RotationSegment>;

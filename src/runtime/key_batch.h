@@ -50,6 +50,17 @@ class KeyBatch {
   // its cache's key and frames (all a later search reads of it). If a key cannot be
   // read (vela::Error), the rest are abandoned (their lanes stay stale) and it throws.
   void flush(const simd::KernelTable& kernels, Store& out);
+  // The streams flush() and decode_run() write for a track of `codec` but the frames,
+  // as indices into runtime::lane_streams() (runtime/segment_table_rows.h) of a Store;
+  // none for velocity_chained.
+  static std::vector<uint8_t> written_streams(Codec codec);
+  // Decodes, as flush() would, the segments at keys[i] of prepared tracks[i] (i <
+  // count) into lanes [0, count) of `out` one after the other (the queue of
+  // runtime/ahead_steps.h; `out` has room for count rounded up to simd::kKeyLanes),
+  // with their frame0 but not their frame1, and without queueing them. Throws
+  // vela::Error if a key cannot be read.
+  void decode_run(const simd::KernelTable& kernels, const uint32_t* tracks, const uint32_t* keys,
+                  size_t count, Store& out);
   // Forgets what is queued (after an error elsewhere: those lanes stay stale).
   void abandon() { pending_.clear(); }
 
@@ -71,8 +82,13 @@ class KeyBatch {
   };
 
  private:
-  template <class Lanes>
-  void flush_as(void (*decode)(Lanes&), Store& out);
+  // Decodes `count` segments (at(i): entry i's prepared track and key) batch after
+  // batch of simd::kKeyLanes lanes, handing each to written(lanes, its first entry).
+  template <class Lanes, class At, class Written>
+  void decode_batches(void (*decode)(Lanes&), size_t count, At at, Written written);
+  // run(the kernel that decodes the codec of prepared `track`).
+  template <class Run>
+  void with_decoder(const simd::KernelTable& kernels, uint32_t track, Run run);
 
   std::vector<Track> tracks_;  // prepared
   std::vector<Pending> pending_;

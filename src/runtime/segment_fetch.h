@@ -37,7 +37,9 @@ TrackViews validated_track_views(const CompressedClip& clip);
 // instead of starting at an anchor. Without a slot a chained track is decoded from
 // its anchor every time. For a track decoded in a batch (runtime/key_batch.h) only
 // the segment's key, frame0 and frame1 are kept (what key_after reads; its constants
-// go straight to the lanes): nothing else of it is read.
+// go straight to the lanes): nothing else of it is read. (While its channel steps from
+// segments decoded ahead, runtime/ahead_steps.h, these are behind, and written back
+// before any search reads them.)
 // `batch_track`: the track's number in the Context's KeyBatch (KeyBatch::prepare), if
 // one decodes it.
 inline constexpr uint32_t kNotBatched = UINT32_MAX;

@@ -1,0 +1,210 @@
+#include "runtime/ahead_steps.h"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <span>
+#include <utility>
+#include <vector>
+
+#include "runtime/constant_width.h"
+#include "runtime/segment_table_rows.h"
+#include "vela/error.h"
+
+namespace vela::runtime {
+namespace {
+
+// About this many segments a refill (8 full batches of simd::kKeyLanes), in whole frames.
+constexpr double kSegmentsPerRefill = 8.0 * double(simd::kKeyLanes);
+constexpr uint32_t kMaxHorizonFrames = 32;
+
+// Where a Store keeps the pointer of each stream lane_streams() lists.
+std::array<float**, kRotationLaneStreams> stream_pointers(RotationStore& r) {
+  return {&r.a[0], &r.a[1], &r.a[2], &r.a[3], &r.b[0], &r.b[1], &r.b[2], &r.b[3],
+          &r.c[0], &r.c[1], &r.c[2], &r.d[0], &r.d[1], &r.d[2], &r.rate};
+}
+std::array<float**, kVectorLaneStreams> stream_pointers(VectorStore& v) {
+  return {&v.value[0], &v.value[1], &v.value[2], &v.velocity[0], &v.velocity[1], &v.velocity[2]};
+}
+
+// The most segments of a track of key frames `frames` that begin in any `window` frames
+// (its most in one refill).
+size_t most_begun_within(std::span<const uint32_t> frames, uint32_t window) {
+  const size_t starts = frames.size() - 1;  // (its last key begins none)
+  size_t most = 0;
+  for (size_t first = 0, past = 0; first < starts; ++first) {
+    while (past < starts && frames[past] < frames[first] + window) ++past;
+    most = std::max(most, past - first);
+  }
+  return most;
+}
+
+}  // namespace
+
+template <class Segment>
+AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, const std::vector<Cache>& caches,
+                                const Store& lanes, Codec codec, uint32_t num_samples)
+    : lanes_(lanes) {
+  const std::vector<uint8_t> streams = KeyBatch<Segment>::written_streams(codec);
+  usable_ = !streams.empty() && streams.size() <= kMaxStreams && num_samples >= 2;
+  if (usable_) std::copy(streams.begin(), streams.end(), stream_index_);
+  streams_ = streams.size();
+  size_t segments = 0;
+  track_of_joint_.resize(views.size());
+  for (size_t j = 0; j < views.size(); ++j) {
+    if (views[j].header.kind != TrackKind::animated) continue;  // (never stale: its lane is written once)
+    if (caches[j].batch_track == kNotBatched || views[j].frames.size() < 2) usable_ = false;
+    track_of_joint_[j] = uint32_t(tracks_.size());
+    tracks_.push_back({&views[j], uint32_t(j), caches[j].batch_track});
+    segments += views[j].frames.size() - 1;
+  }
+  if (tracks_.empty()) usable_ = false;
+  if (!usable_) return;
+  last_start_ = num_samples - 2;
+  end_frame_ = num_samples - 1;
+  const double per_frame = double(segments) / double(end_frame_);
+  horizon_frames_ = uint32_t(std::clamp(kSegmentsPerRefill / per_frame, 1.0, double(kMaxHorizonFrames)));
+}
+
+// (Once, at the first forward step: a context that only seeks keeps no queue.)
+template <class Segment>
+void AheadSteps<Segment>::allocate() {
+  size_t capacity = 0;
+  for (const Track& t : tracks_) capacity += most_begun_within(t.view->frames, horizon_frames_);
+  capacity = (capacity + simd::kKeyLanes - 1) / simd::kKeyLanes * simd::kKeyLanes;  // (decode_run's room)
+  // The streams decode_run writes (the others stay null): those a step copies, and frame0.
+  const size_t stream_bytes = capacity * sizeof(float), bytes = stream_bytes * (streams_ + 1);
+  AlignedBytes pool = allocate_aligned(bytes);
+  std::memset(pool.get(), 0, bytes);
+  std::vector<uint32_t> joints(capacity), batch_tracks(capacity), keys(capacity);
+  std::vector<uint32_t> next_key(tracks_.size()), next_frame(tracks_.size());
+  Store queue{};
+  const auto pointers = stream_pointers(queue);
+  for (size_t k = 0; k < streams_; ++k)
+    *pointers[stream_index_[k]] = reinterpret_cast<float*>(pool.get() + stream_bytes * k);
+  queue.frame0 = reinterpret_cast<int32_t*>(pool.get() + stream_bytes * streams_);
+  pool_ = std::move(pool);  // (the members only once every allocation has succeeded)
+  queue_ = queue;
+  joints_ = std::move(joints);
+  batch_tracks_ = std::move(batch_tracks);
+  keys_ = std::move(keys);
+  next_key_ = std::move(next_key);
+  next_frame_ = std::move(next_frame);
+  capacity_ = capacity;
+}
+
+// The lanes are fresh for [fresh.from, fresh.until): each track's next segment begins
+// at its lane's frame1, at or after fresh.until, so every segment begun before then is
+// in the lanes.
+template <class Segment>
+void AheadSteps<Segment>::arm(const FreshFrames& fresh, const std::vector<Cache>& caches) {
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    next_key_[i] = caches[tracks_[i].joint].segment.key + 1;
+    next_frame_[i] = segment_start(tracks_[i], next_key_[i]);
+  }
+  horizon_ = uint32_t(fresh.until) - 1;
+  next_ = count_ = 0;
+  refill_frames_ = 1;  // (a seek followed by a few forward frames decodes little it does not play)
+  armed_ = true;
+}
+
+// Queues, frame after frame, every segment begun in the next refill_frames_ frames from
+// the first that begins one, and decodes them. (Each frame checks every track's next
+// segment, a load and a compare: at most kMaxHorizonFrames such checks a track a refill.)
+template <class Segment>
+void AheadSteps<Segment>::refill(KeyBatch<Segment>& batch, const simd::KernelTable& kernels) {
+  // (Locals: the stores below could otherwise alias, and reload, every one of them.)
+  uint32_t* const next_key = next_key_.data();
+  uint32_t* const next_frame = next_frame_.data();
+  uint32_t *const joints = joints_.data(), *const batch_tracks = batch_tracks_.data(),
+                  *const keys = keys_.data();
+  const Track* const tracks = tracks_.data();
+  const uint32_t count = uint32_t(tracks_.size());
+  next_ = count_ = 0;
+  const uint32_t base = *std::min_element(next_frame, next_frame + count);  // (no frame before it begins one)
+  if (base == kNoStart) return void(horizon_ = last_start_);  // (every track in its last segment)
+  const uint32_t end = base + refill_frames_;                 // frames [base, end)
+  uint32_t p = 0;
+  for (uint32_t f = base; f < end; ++f) {
+    for (uint32_t i = 0; i < count; ++i) {
+      if (next_frame[i] != f) continue;
+      joints[p] = tracks[i].joint;
+      batch_tracks[p] = tracks[i].batch_track;
+      keys[p++] = next_key[i];
+      next_frame[i] = segment_start(tracks[i], ++next_key[i]);
+    }
+  }
+  count_ = p;
+  horizon_ = end - 1;
+  refill_frames_ = std::min(2 * refill_frames_, horizon_frames_);
+  batch.decode_run(kernels, batch_tracks, keys, p, queue_);  // (throws if a key cannot be read)
+}
+
+// Copies the queued segments begun up to `frame` into their lanes and frame0, stream
+// after stream; `from` becomes the frame the last of them begins at.
+template <class Segment>
+template <size_t kStreams>
+void AheadSteps<Segment>::apply_through(int32_t frame, int32_t& from) {
+  const int32_t* const frame0 = queue_.frame0;
+  uint32_t last = next_;
+  while (last < count_ && frame0[last] <= frame) ++last;
+  if (last == next_) return;
+  const auto lanes = lane_streams(lanes_);
+  const auto queued = lane_streams(queue_);
+  const uint32_t* const joints = joints_.data();
+  const auto copy = [&](auto* to, const auto* source) {
+    for (uint32_t p = next_; p < last; ++p) to[joints[p]] = source[p];
+  };
+  for (size_t k = 0; k < kStreams; ++k) copy(lanes[stream_index_[k]], queued[stream_index_[k]]);
+  copy(lanes_.frame0, frame0);
+  from = frame0[last - 1];
+  next_ = last;
+}
+
+// Each track's last segment copied is the one before its first still queued (the
+// queue holds a track's segments in key order), else its last queued, or (none queued)
+// the one its cache held when the queue was armed.
+template <class Segment>
+void AheadSteps<Segment>::write_back(std::vector<Cache>& caches) {
+  std::vector<uint32_t>& stepped = next_key_;  // (no longer needed: reused)
+  for (uint32_t& key : stepped) key -= 1;
+  for (uint32_t p = count_; p-- > next_;) stepped[track_of_joint_[joints_[p]]] = keys_[p] - 1;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const Track& t = tracks_[i];
+    const uint32_t key = stepped[i], frame0 = t.view->frames[key], frame1 = t.view->frames[key + 1];
+    Segment& cached = caches[t.joint].segment;  // (all a later search reads of it, as KeyBatch::flush writes)
+    cached.key = key;
+    cached.frame0 = frame0;
+    cached.frame1 = frame1;
+    lanes_.frame1[t.joint] = stream_frame(frame1);
+  }
+}
+
+template <class Segment>
+bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
+                               const simd::KernelTable& kernels, int32_t frame) {
+  if (!usable_ || !(fresh.from < fresh.until)) return false;
+  if (capacity_ == 0) allocate();
+  if (!armed_) arm(fresh, caches);
+  int32_t from = fresh.from;
+  try {
+    with_constant_width<12, 9, 6>(streams_, [&](auto streams) {
+      for (;;) {
+        apply_through<streams>(frame, from);
+        if (next_ < count_ || horizon_ >= last_start_) return;
+        refill(batch, kernels);
+      }
+    });
+  } catch (const Error&) {  // (a key the refill could not read: its segments stay uncopied)
+    disarm(caches);
+    return false;  // (the caller's refresh reports the key if and when playback reaches it)
+  }
+  fresh = FreshFrames{from, next_ < count_ ? queue_.frame0[next_] : int32_t(end_frame_)};
+  ++steps_;
+  return true;
+}
+
+template class AheadSteps<RotationSegment>;
+template class AheadSteps<VectorSegment>;
+
+}  // namespace vela::runtime

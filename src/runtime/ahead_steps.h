@@ -1,0 +1,119 @@
+// Internal: playing forward, a decoding Context's lanes stepped from segments decoded
+// ahead of time, for the codecs whose keys a KeyBatch decodes (keyframe, velocity,
+// expmap, and their translations and scales).
+//
+// Decoded when it comes, each key crossing costs a pass over the channel's lanes to
+// find it (find_stale, then frame_window), a key search, and a batch of the few lanes
+// that cross in that pose (6 of 16 on a 24 Hz clip at 60 Hz) staged and written back
+// one by one, whose results the sampling kernel loads at once and waits for. Here the
+// segments every track begins in the next few frames are decoded together, in full
+// batches, into a queue in the order playback enters them (a batch's results land
+// there as whole vectors); a frame step then copies its queued segments into their
+// lanes and frame0, as a SegmentTable's step rows are copied (runtime/context.cpp),
+// and the window of fresh frames comes from the queue. The lanes' values are bit for
+// bit those of the refresh they replace (the same kernels decode the same keys). What
+// only a search reads, the lanes' frame1 and the caches' segment, is left behind while
+// stepping and written when the queue is left (disarm()), so that a jump afterwards
+// searches the lanes as usual. A Context keeps the queue from its first forward step on
+// (room for a refill of about 128 segments: bytes(), 5–10 KB for the rotations of 13_07
+// and 81_18 with the keyframe, velocity and expmap codecs, 1.3 KB for their root's
+// translation).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <type_traits>
+#include <vector>
+
+#include "runtime/context_state.h"
+#include "runtime/key_batch.h"
+#include "runtime/segment_fetch.h"
+
+namespace vela::runtime {
+
+// One channel's (Segment: RotationSegment for rotations, VectorSegment for translations
+// or scales).
+template <class Segment>
+class AheadSteps {
+ public:
+  using Store = typename KeyBatch<Segment>::Store;
+  using Cache = std::conditional_t<std::is_same_v<Segment, RotationSegment>, RotationCache, VectorCache>;
+
+  // A channel of `views` (one per joint: they must outlive this) whose caches are
+  // `caches` (their batch numbers are read here) and whose lanes are `lanes` (their
+  // memory must outlive this), in a clip of `num_samples` frames and `codec`.
+  AheadSteps(const std::vector<codec::TrackView>& views, const std::vector<Cache>& caches, const Store& lanes,
+             Codec codec, uint32_t num_samples);
+
+  // Playing forward onto or just past the end of the channel's window of fresh frames
+  // (`fresh`, as the lanes hold them), to `frame`: copies every queued segment begun up
+  // to `frame` into its lane, decoding the next frames' segments when the queue runs
+  // out, and sets `fresh` from the queue. False if the channel has an animated track no
+  // KeyBatch decodes (nothing done), or if a key cannot be read (vela::Error, which a
+  // validated clip's keys never raise): the queue is then left, the lanes and caches as
+  // a refresh leaves them, and the caller's refresh reports the key when playback
+  // reaches it (each step tries again).
+  bool step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
+            const simd::KernelTable& kernels, int32_t frame);
+  // Leaves the queue, if stepping from it: writes each stepped lane's frame1 and its
+  // cache's segment, then forgets what is queued (the lanes are then refreshed another way).
+  void disarm(std::vector<Cache>& caches) {
+    if (armed_) write_back(caches);
+    armed_ = false;
+  }
+  // Forgets the queue without writing anything back (the lanes were invalidated).
+  void reset() { armed_ = false; }
+  uint64_t steps() const { return steps_; }  // calls of step() that stepped (for tests)
+  bool armed() const { return armed_; }      // stepping from the queue (frame1 left behind)
+  // Memory held by the queue: none until the first forward step.
+  size_t bytes() const { return capacity_ * sizeof(float) * (streams_ + 1 + 3); }
+
+ private:
+  struct Track {
+    const codec::TrackView* view;
+    uint32_t joint;
+    uint32_t batch_track;  // its number in the Context's KeyBatch
+  };
+  static constexpr size_t kMaxStreams = 12;  // copied by a step: velocity rotations' (a b c rate)
+  void allocate();
+  void arm(const FreshFrames& fresh, const std::vector<Cache>& caches);
+  void refill(KeyBatch<Segment>& batch, const simd::KernelTable& kernels);
+  void write_back(std::vector<Cache>& caches);
+  static constexpr uint32_t kNoStart = UINT32_MAX;
+  // The frame segment `key` of `t` begins at, or kNoStart if it is not one (its last key).
+  static uint32_t segment_start(const Track& t, uint32_t key) {
+    return size_t(key) + 1 < t.view->frames.size() ? t.view->frames[key] : kNoStart;
+  }
+  template <size_t kStreams>
+  void apply_through(int32_t frame, int32_t& from);
+
+  std::vector<Track> tracks_;    // the channel's animated tracks
+  bool usable_ = true;           // every animated track batched
+  uint32_t last_start_ = 0;      // the last frame a segment can begin at (num_samples − 2)
+  uint32_t end_frame_ = 0;       // where every animated track's last segment ends (num_samples − 1)
+  uint32_t horizon_frames_ = 1;  // frames decoded by one refill, at most
+  Store lanes_{};
+  size_t streams_ = 0;  // copied by a step: KeyBatch::written_streams() (but the frames) …
+  uint8_t stream_index_[kMaxStreams] = {};  // … as indices into lane_streams() of a Store
+
+  // The queue: segments [next_, count_) of the last refill, in frame order, each in lane
+  // p of queue_ (its values and frame0; only the streams a step copies), its joint, its
+  // track's number in the batch, and its key.
+  AlignedBytes pool_;
+  size_t capacity_ = 0;
+  Store queue_{};
+  std::vector<uint32_t> joints_, batch_tracks_, keys_;
+  std::vector<uint32_t> next_key_;        // per track: the first segment not queued …
+  std::vector<uint32_t> next_frame_;      // … and the frame it begins at (kNoStart: none)
+  std::vector<uint32_t> track_of_joint_;  // each animated joint's number in tracks_
+  uint32_t next_ = 0, count_ = 0;
+  uint32_t horizon_ = 0;        // every segment begun at or before it is queued or copied
+  uint32_t refill_frames_ = 1;  // the next refill's: 1 after arming, doubled up to horizon_frames_
+  bool armed_ = false;
+  uint64_t steps_ = 0;
+};
+
+extern template class AheadSteps<RotationSegment>;
+extern template class AheadSteps<VectorSegment>;
+
+}  // namespace vela::runtime

@@ -1,0 +1,194 @@
+// A decoding Context playing forward steps its lanes from segments decoded ahead
+// (runtime/ahead_steps.h): it must write exactly what a context that searches every
+// lane writes (poses, every stream a refresh writes, the window of fresh frames), on
+// every ISA, forward, backward, over the loop, by jumps, on synthetic and real clips
+// and with animated translations and scales; and when it leaves the queue (a jump),
+// every lane's frame1 and every cache's segment must be the searched ones again.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <string>
+#include <tuple>
+#include <utility>
+#include <vector>
+
+#include "codec/track_view.h"
+#include "data_dir.h"
+#include "runtime/ahead_steps.h"
+#include "runtime/context_state.h"
+#include "runtime/segment_table_rows.h"
+#include "runtime_test_clips.h"
+#include "same_poses.h"
+#include "vela/compress.h"
+#include "vela/readers.h"
+
+namespace vela {
+namespace {
+
+using testing::access_pattern;
+using testing::same_bits;
+
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
+
+bool same_stream(const void* a, const void* b, size_t joints) { return std::memcmp(a, b, joints * 4) == 0; }
+
+// Whether a channel's lanes and caches hold the same bits in contexts x and y: every
+// value stream and frame0; frame1 and the caches' segments too unless x's channel is
+// `stepping` (its frame1 is then left behind, at most frame0, and its caches too).
+template <class Store, class Cache>
+bool same_channel(const Store& x, const Store& y, const std::vector<codec::TrackView>& views,
+                  const std::vector<Cache>& x_caches, const std::vector<Cache>& y_caches, bool stepping) {
+  const size_t n = views.size();
+  const auto vx = runtime::lane_streams(x), vy = runtime::lane_streams(y);
+  bool all = same_stream(x.frame0, y.frame0, n);
+  for (size_t k = 0; k < vx.size(); ++k) all = all && same_stream(vx[k], vy[k], n);
+  for (size_t j = 0; j < n; ++j) {
+    all = all && (x.frame1[j] == y.frame1[j] || (stepping && x.frame1[j] <= x.frame0[j]));
+    const auto &a = x_caches[j].segment, &b = y_caches[j].segment;
+    const bool same_segment = a.key == b.key && a.frame0 == b.frame0 && a.frame1 == b.frame1;
+    all = all && (stepping || views[j].header.kind != TrackKind::animated || same_segment);
+  }
+  return all;
+}
+
+bool same_lanes(const Context::State& x, const Context::State& y) {
+  return same_channel(x.rotation, y.rotation, x.views.rotation, x.rotation_caches, y.rotation_caches,
+                      x.rotation_ahead->armed()) &&
+         same_channel(x.translation, y.translation, x.views.translation, x.translation_caches,
+                      y.translation_caches, x.translation_ahead->armed()) &&
+         same_channel(x.scale, y.scale, x.views.scale, x.scale_caches, y.scale_caches,
+                      x.scale_ahead->armed());
+}
+
+// Each channel's window of fresh frames is what the searched context's lanes say.
+bool same_windows(const Context::State& x, const Context::State& y) {
+  bool all = true;
+  for (const auto& [fresh, frame0, frame1] :
+       {std::tuple{x.fresh_rotation, y.rotation.frame0, y.rotation.frame1},
+        std::tuple{x.fresh_translation, y.translation.frame0, y.translation.frame1},
+        std::tuple{x.fresh_scale, y.scale.frame0, y.scale.frame1}}) {
+    const simd::FrameWindow w = y.kernels->frame_window(frame0, frame1, y.padded);
+    all = all && fresh.from == w.from && fresh.until == w.until;
+  }
+  return all;
+}
+
+bool stepping(const Context::State& s) {
+  return s.rotation_ahead->armed() || s.translation_ahead->armed() || s.scale_ahead->armed();
+}
+uint64_t steps_of(const Context::State& s) {
+  return s.rotation_ahead->steps() + s.translation_ahead->steps() + s.scale_ahead->steps();
+}
+
+// Adds to `steps` the frame steps taken from segments decoded ahead, over every
+// supported ISA.
+void expect_same_as_searching(const CompressedClip& clip, const std::string& what, uint64_t& steps) {
+  const std::vector<double> times = access_pattern(clip, 7);
+  std::vector<Transformf> stepped_pose(clip.num_joints()), searched_pose(clip.num_joints());
+  for (const Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    const std::string where = what + " " + isa_name(isa);
+    Context forward(clip, clip.variant, isa), searched(clip, clip.variant, isa);
+    for (const double t : times) {
+      sample(forward, t, stepped_pose);
+      searched.reset();
+      sample(searched, t, searched_pose);
+      ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where << " t=" << t;
+      ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where << " t=" << t;
+      ASSERT_TRUE(same_windows(forward.state(), searched.state())) << where << " t=" << t;
+    }
+    steps += steps_of(forward.state());
+    // A jump from stepping leaves the queue: frame1 and the caches are written back.
+    for (double t = 0.5 * clip.duration(); t < 0.6 * clip.duration(); t += 1.0 / 60)
+      sample(forward, t, stepped_pose);
+    ASSERT_EQ(stepping(forward.state()), clip.codec != Codec::velocity_chained) << where;
+    const double jump = 0.37 * clip.duration();
+    sample(forward, jump, stepped_pose);
+    searched.reset();
+    sample(searched, jump, searched_pose);
+    ASSERT_FALSE(stepping(forward.state())) << where;
+    ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where;
+    ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where;
+    // So does a reset: the next forward pose plays the searched one.
+    for (double t = 0.5 * clip.duration(); t < 0.6 * clip.duration(); t += 1.0 / 60)
+      sample(forward, t, stepped_pose);
+    forward.reset();
+    ASSERT_FALSE(stepping(forward.state())) << where;
+    const double after = 0.6 * clip.duration();
+    sample(forward, after, stepped_pose);
+    searched.reset();
+    sample(searched, after, searched_pose);
+    ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where;
+    ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where;
+  }
+}
+
+uint64_t steps_playing(const CompressedClip& clip, const std::string& what) {
+  uint64_t steps = 0;
+  expect_same_as_searching(clip, what, steps);
+  return steps;
+}
+
+TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
+  for (const Codec codec : {Codec::velocity, Codec::expmap, Codec::keyframe}) {
+    const std::string what = std::string("synthetic ") + codec_name(codec);
+    EXPECT_GT(steps_playing(testing::compressed_synthetic(codec), what), 0u) << what;
+    // More tracks than a batch of lanes, and longer.
+    EXPECT_GT(steps_playing(testing::compressed_synthetic(codec, 70, 240), what + " 70 joints"), 0u) << what;
+  }
+  // velocity_chained's tracks cross in their own batch (runtime/chain_crossings.h).
+  EXPECT_EQ(steps_playing(testing::compressed_synthetic(Codec::velocity_chained), "chained"), 0u);
+}
+
+TEST(AheadSteps, PlayTheBitsOfSearchedLanesOnRealClips) {
+  VELA_REQUIRE_DATA();
+  // (09_02_with_rising_scale: animated scales and translations.)
+  for (const char* name : {"13_07", "09_02_with_rising_scale"}) {
+    const std::string path = testing::data_dir() + "/acl/" + name + ".acl.sjson";
+    const RawClip raw = read_clip(path);
+    for (const Codec codec : {Codec::velocity, Codec::keyframe, Codec::expmap}) {
+      CompressSettings settings;
+      settings.codec = codec;
+      settings.variant = default_variant(codec);
+      const CompressedClip clip = compress(raw, settings).clip;
+      EXPECT_GT(steps_playing(clip, path + " " + codec_name(codec)), 0u) << path;
+    }
+  }
+}
+
+// A context that only seeks keeps no queue; one that plays forward keeps one of about
+// kSegmentsPerRefill segments (runtime/ahead_steps.cpp), not one per key.
+TEST(AheadSteps, QueueMemoryIsTakenAtTheFirstForwardStepAndStaysSmall) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::keyframe, 70, 240);
+  Context seeking(clip), playing(clip);
+  std::vector<Transformf> pose(clip.num_joints());
+  for (const double t : {0.7, 0.1, 0.5, 0.3}) sample(seeking, t * clip.duration(), pose);
+  EXPECT_EQ(seeking.state().rotation_ahead->bytes(), 0u);
+  for (double t = 0; t < clip.duration(); t += 1.0 / 60) sample(playing, t, pose);
+  const size_t bytes = playing.state().rotation_ahead->bytes();
+  EXPECT_GT(bytes, 0u);
+  size_t keys = 0;
+  for (const codec::TrackView& view : playing.state().views.rotation) keys += view.frames.size();
+  // (13 floats a queued segment, velocity's at most; 2 × 128 segments, rounded up.)
+  EXPECT_LE(bytes, 2 * 128 * 13 * sizeof(float) + 64 * 13 * sizeof(float)) << "for " << keys << " keys";
+}
+
+// The animated vector tracks of 09_02_with_rising_scale are stepped too (the test
+// above would pass with only rotations stepped).
+TEST(AheadSteps, StepTranslationsAndScales) {
+  VELA_REQUIRE_DATA();
+  CompressSettings settings;
+  settings.codec = Codec::keyframe;
+  settings.variant = default_variant(settings.codec);
+  const CompressedClip clip =
+      compress(read_clip(testing::data_dir() + "/acl/09_02_with_rising_scale.acl.sjson"), settings).clip;
+  Context context(clip);
+  std::vector<Transformf> pose(clip.num_joints());
+  for (double t = 0; t < clip.duration(); t += 1.0 / 60) sample(context, t, pose);
+  EXPECT_GT(context.state().translation_ahead->steps(), 0u);
+  EXPECT_GT(context.state().scale_ahead->steps(), 0u);
+  EXPECT_GT(context.state().rotation_ahead->steps(), 0u);
+}
+
+}  // namespace
+}  // namespace vela
