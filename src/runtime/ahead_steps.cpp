@@ -183,7 +183,7 @@ void AheadSteps<Segment>::write_back(std::vector<Cache>& caches) {
 template <class Segment>
 bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
                                const simd::KernelTable& kernels, int32_t frame) {
-  if (!usable_ || !(fresh.from < fresh.until)) return false;
+  if (!usable_ || !(fresh.from < fresh.until) || (!armed_ && !forward_before_)) return false;
   if (capacity_ == 0) allocate();
   if (!armed_) arm(fresh, caches);
   int32_t from = fresh.from;
@@ -196,7 +196,7 @@ bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, K
       }
     });
   } catch (const Error&) {  // (a key the refill could not read: its segments stay uncopied)
-    disarm(caches);
+    disarm(caches, false);
     return false;  // (the caller's refresh reports the key if and when playback reaches it)
   }
   fresh = FreshFrames{from, next_ < count_ ? queue_.frame0[next_] : int32_t(end_frame_)};

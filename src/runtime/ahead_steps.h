@@ -49,20 +49,25 @@ class AheadSteps {
   // (`fresh`, as the lanes hold them), to `frame`: copies every queued segment begun up
   // to `frame` into its lane, decoding the next frames' segments when the queue runs
   // out, and sets `fresh` from the queue. False if the channel has an animated track no
-  // KeyBatch decodes (nothing done), or if a key cannot be read (vela::Error, which a
+  // KeyBatch decodes, or at the first forward step after any other refresh (nothing
+  // done: see disarm()), or if a key cannot be read (vela::Error, which a
   // validated clip's keys never raise): the queue is then left, the lanes and caches as
   // a refresh leaves them, and the caller's refresh reports the key when playback
   // reaches it (each step tries again).
   bool step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
             const simd::KernelTable& kernels, int32_t frame);
   // Leaves the queue, if stepping from it: writes each stepped lane's frame1 and its
-  // cache's segment, then forgets what is queued (the lanes are then refreshed another way).
-  void disarm(std::vector<Cache>& caches) {
+  // cache's segment, then forgets what is queued (the lanes are then refreshed another
+  // way, a forward step if `forward`). The queue is armed only at the second forward step
+  // in a row: a seek that lands a few frames past the window (random access, ~1 call in
+  // 70 on the shared clips) decodes nothing ahead.
+  void disarm(std::vector<Cache>& caches, bool forward) {
     if (armed_) write_back(caches);
     armed_ = false;
+    forward_before_ = forward;
   }
   // Forgets the queue without writing anything back (the lanes were invalidated).
-  void reset() { armed_ = false; }
+  void reset() { armed_ = forward_before_ = false; }
   uint64_t steps() const { return steps_; }  // calls of step() that stepped (for tests)
   bool armed() const { return armed_; }      // stepping from the queue (frame1 left behind)
   // Memory held by the queue: none until the first forward step.
@@ -110,6 +115,7 @@ class AheadSteps {
   uint32_t horizon_ = 0;        // every segment begun at or before it is queued or copied
   uint32_t refill_frames_ = 1;  // the next refill's: 1 after arming, doubled up to horizon_frames_
   bool armed_ = false;
+  bool forward_before_ = false;  // the channel's last refresh was a forward step
   uint64_t steps_ = 0;
 };
 

@@ -382,9 +382,9 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
   // Playing forward, from the segments decoded ahead; else (disarming them) refreshed.
   const auto stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {
     if (fresh.contains(frame)) return true;
-    if (stepping_forward(fresh, lookup_frame) && ahead.step(fresh, caches, batch, *kernels, frame))
-      return true;
-    ahead.disarm(caches);
+    const bool forward = stepping_forward(fresh, lookup_frame);
+    if (forward && ahead.step(fresh, caches, batch, *kernels, frame)) return true;
+    ahead.disarm(caches, forward);
     return false;
   };
   if (!stepped(*rotation_ahead, fresh_rotation, rotation_caches, *rotation_keys))
