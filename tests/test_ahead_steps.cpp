@@ -8,6 +8,7 @@
 
 #include <cstring>
 #include <string>
+#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -76,8 +77,15 @@ bool same_windows(const Context::State& x, const Context::State& y) {
 bool stepping(const Context::State& s) {
   return s.rotation_ahead->armed() || s.translation_ahead->armed() || s.scale_ahead->armed();
 }
-uint64_t steps_of(const Context::State& s) {
-  return s.rotation_ahead->steps() + s.translation_ahead->steps() + s.scale_ahead->steps();
+uint64_t steps_of(const Context::State& s) { return s.rotation_ahead->steps(); }  // (rotations')
+
+// `searched` reset, then sampled at `time` on another thread: a context decodes ahead
+// only when nothing else was refreshed on its thread in between (runtime/context.cpp).
+void search_elsewhere(Context& searched, double time, std::vector<Transformf>& pose) {
+  std::thread([&] {
+    searched.reset();
+    sample(searched, time, pose);
+  }).join();
 }
 
 // Adds to `steps` the frame steps taken from segments decoded ahead, over every
@@ -91,8 +99,7 @@ void expect_same_as_searching(const CompressedClip& clip, const std::string& wha
     Context forward(clip, clip.variant, isa), searched(clip, clip.variant, isa);
     for (const double t : times) {
       sample(forward, t, stepped_pose);
-      searched.reset();
-      sample(searched, t, searched_pose);
+      search_elsewhere(searched, t, searched_pose);
       ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where << " t=" << t;
       ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where << " t=" << t;
       ASSERT_TRUE(same_windows(forward.state(), searched.state())) << where << " t=" << t;
@@ -101,11 +108,10 @@ void expect_same_as_searching(const CompressedClip& clip, const std::string& wha
     // A jump from stepping leaves the queue: frame1 and the caches are written back.
     for (double t = 0.5 * clip.duration(); t < 0.6 * clip.duration(); t += 1.0 / 60)
       sample(forward, t, stepped_pose);
-    ASSERT_EQ(stepping(forward.state()), clip.codec != Codec::velocity_chained) << where;
+    ASSERT_EQ(forward.state().rotation_ahead->armed(), steps_of(forward.state()) > 0) << where;
     const double jump = 0.37 * clip.duration();
     sample(forward, jump, stepped_pose);
-    searched.reset();
-    sample(searched, jump, searched_pose);
+    search_elsewhere(searched, jump, searched_pose);
     ASSERT_FALSE(stepping(forward.state())) << where;
     ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where;
     ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where;
@@ -116,8 +122,7 @@ void expect_same_as_searching(const CompressedClip& clip, const std::string& wha
     ASSERT_FALSE(stepping(forward.state())) << where;
     const double after = 0.6 * clip.duration();
     sample(forward, after, stepped_pose);
-    searched.reset();
-    sample(searched, after, searched_pose);
+    search_elsewhere(searched, after, searched_pose);
     ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where;
     ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where;
   }
@@ -129,15 +134,40 @@ uint64_t steps_playing(const CompressedClip& clip, const std::string& what) {
   return steps;
 }
 
+// The animated tracks' segments a frame of `clip` begins, on average.
+double segments_per_frame(const CompressedClip& clip) {
+  size_t segments = 0;
+  for (const TrackHeader& h : clip.rotations) segments += h.kind == TrackKind::animated ? h.num_keys - 1 : 0;
+  return double(segments) / double(clip.num_samples - 1);
+}
+
 TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
   for (const Codec codec : {Codec::velocity, Codec::expmap, Codec::keyframe}) {
     const std::string what = std::string("synthetic ") + codec_name(codec);
     EXPECT_GT(steps_playing(testing::compressed_synthetic(codec), what), 0u) << what;
-    // More tracks than a batch of lanes, and longer.
-    EXPECT_GT(steps_playing(testing::compressed_synthetic(codec, 70, 240), what + " 70 joints"), 0u) << what;
+    // A frame step of more segments than a batch and a half is refreshed as before (its
+    // batches are full already): the same bits, nothing decoded ahead.
+    const CompressedClip& dense = testing::compressed_synthetic(codec, 70, 240);
+    ASSERT_GT(segments_per_frame(dense), 24.0) << what;
+    EXPECT_EQ(steps_playing(dense, what + " 70 joints"), 0u) << what;
   }
   // velocity_chained's tracks cross in their own batch (runtime/chain_crossings.h).
   EXPECT_EQ(steps_playing(testing::compressed_synthetic(Codec::velocity_chained), "chained"), 0u);
+}
+
+// Contexts sampled in turn on one thread (a crowd) decode nothing ahead: each one's
+// queue would be out of the cache by its next step. Alone, the same context does.
+TEST(AheadSteps, ContextsSampledInTurnDoNotDecodeAhead) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::keyframe);
+  Context a(clip), b(clip), alone(clip);
+  std::vector<Transformf> pose(clip.num_joints());
+  for (double t = 0; t < clip.duration(); t += 1.0 / 60) {
+    sample(a, t, pose);
+    sample(b, t, pose);
+  }
+  EXPECT_EQ(steps_of(a.state()) + steps_of(b.state()), 0u);
+  for (double t = 0; t < clip.duration(); t += 1.0 / 60) sample(alone, t, pose);
+  EXPECT_GT(steps_of(alone.state()), 0u);
 }
 
 TEST(AheadSteps, PlayTheBitsOfSearchedLanesOnRealClips) {
@@ -159,7 +189,7 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesOnRealClips) {
 // A context that only seeks keeps no queue; one that plays forward keeps one of about
 // kSegmentsPerRefill segments (runtime/ahead_steps.cpp), not one per key.
 TEST(AheadSteps, QueueMemoryIsTakenAtTheFirstForwardStepAndStaysSmall) {
-  const CompressedClip& clip = testing::compressed_synthetic(Codec::keyframe, 70, 240);
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::keyframe, 17, 240);
   Context seeking(clip), playing(clip);
   std::vector<Transformf> pose(clip.num_joints());
   for (const double t : {0.7, 0.1, 0.5, 0.3}) sample(seeking, t * clip.duration(), pose);

@@ -16,6 +16,11 @@ namespace {
 
 // About this many segments a refill (8 full batches of simd::kKeyLanes), in whole frames.
 constexpr double kSegmentsPerRefill = 8.0 * double(simd::kKeyLanes);
+// A forward step that refreshes more segments than this (on average) fills its batches
+// already: decoding ahead would only add a copy a segment (131_01 and 131_02, 120 Hz
+// played at 60 Hz, ~28 segments a step: 0–11 % slower with it; the 24 Hz clips, 15–18:
+// 7–15 % faster).
+constexpr double kMostSegmentsAStep = 1.5 * double(simd::kKeyLanes);
 constexpr uint32_t kMaxHorizonFrames = 32;
 
 // Where a Store keeps the pointer of each stream lane_streams() lists.
@@ -62,8 +67,9 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
   if (!usable_) return;
   last_start_ = num_samples - 2;
   end_frame_ = num_samples - 1;
-  const double per_frame = double(segments) / double(end_frame_);
-  horizon_frames_ = uint32_t(std::clamp(kSegmentsPerRefill / per_frame, 1.0, double(kMaxHorizonFrames)));
+  segments_per_frame_ = double(segments) / double(end_frame_);
+  horizon_frames_ =
+      uint32_t(std::clamp(kSegmentsPerRefill / segments_per_frame_, 1.0, double(kMaxHorizonFrames)));
 }
 
 // (Once, at the first forward step: a context that only seeks keeps no queue.)
@@ -184,6 +190,8 @@ template <class Segment>
 bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
                                const simd::KernelTable& kernels, int32_t frame) {
   if (!usable_ || !(fresh.from < fresh.until) || (!armed_ && !forward_before_)) return false;
+  const double begun = segments_per_frame_ * double(frame - fresh.until + 1);  // (this step's, on average)
+  if (!armed_ && begun > kMostSegmentsAStep) return false;
   if (capacity_ == 0) allocate();
   if (!armed_) arm(fresh, caches);
   int32_t from = fresh.from;

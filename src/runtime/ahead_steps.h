@@ -50,7 +50,8 @@ class AheadSteps {
   // to `frame` into its lane, decoding the next frames' segments when the queue runs
   // out, and sets `fresh` from the queue. False if the channel has an animated track no
   // KeyBatch decodes, or at the first forward step after any other refresh (nothing
-  // done: see disarm()), or if a key cannot be read (vela::Error, which a
+  // done: see disarm()), or for steps that begin more segments than a batch and a half
+  // (their refresh fills its batches already), or if a key cannot be read (vela::Error, which a
   // validated clip's keys never raise): the queue is then left, the lanes and caches as
   // a refresh leaves them, and the caller's refresh reports the key when playback
   // reaches it (each step tries again).
@@ -92,11 +93,12 @@ class AheadSteps {
   template <size_t kStreams>
   void apply_through(int32_t frame, int32_t& from);
 
-  std::vector<Track> tracks_;    // the channel's animated tracks
-  bool usable_ = true;           // every animated track batched
-  uint32_t last_start_ = 0;      // the last frame a segment can begin at (num_samples − 2)
-  uint32_t end_frame_ = 0;       // where every animated track's last segment ends (num_samples − 1)
-  uint32_t horizon_frames_ = 1;  // frames decoded by one refill, at most
+  std::vector<Track> tracks_;      // the channel's animated tracks
+  bool usable_ = true;             // every animated track batched
+  uint32_t last_start_ = 0;        // the last frame a segment can begin at (num_samples − 2)
+  uint32_t end_frame_ = 0;         // where every animated track's last segment ends (num_samples − 1)
+  uint32_t horizon_frames_ = 1;    // frames decoded by one refill, at most
+  double segments_per_frame_ = 0;  // the channel's animated tracks', on average
   Store lanes_{};
   size_t streams_ = 0;  // copied by a step: KeyBatch::written_streams() (but the frames) …
   uint8_t stream_index_[kMaxStreams] = {};  // … as indices into lane_streams() of a Store

@@ -380,9 +380,14 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
   // Playing forward, from the segments decoded ahead; else (disarming them) refreshed.
+  // Only a context refreshed twice in a row on this thread decodes ahead: in a crowd
+  // (contexts sampled in turn) a queue is out of the cache by its next step, and its
+  // reads cost more than they spare (1000 instances, bench_crowd.cpp: 22–38 % slower).
+  static thread_local const State* last_refreshed = nullptr;
+  const bool hot = std::exchange(last_refreshed, this) == this;
   const auto stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {
     if (fresh.contains(frame)) return true;
-    const bool forward = stepping_forward(fresh, lookup_frame);
+    const bool forward = hot && stepping_forward(fresh, lookup_frame);
     if (forward && ahead.step(fresh, caches, batch, *kernels, frame)) return true;
     ahead.disarm(caches, forward);
     return false;
