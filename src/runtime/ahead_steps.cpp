@@ -190,8 +190,9 @@ template <class Segment>
 bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
                                const simd::KernelTable& kernels, int32_t frame) {
   if (!usable_ || !(fresh.from < fresh.until) || (!armed_ && !forward_before_)) return false;
-  const double begun = segments_per_frame_ * double(frame - fresh.until + 1);  // (this step's, on average)
-  if (!armed_ && begun > kMostSegmentsAStep) return false;
+  // (The frames since the last step or refresh, fresh.from: at 60 Hz, 1 of a 24 Hz clip, 2 of a
+  // 120 Hz one.)
+  if (segments_per_frame_ * double(frame - fresh.from) > kMostSegmentsAStep) return false;
   if (capacity_ == 0) allocate();
   if (!armed_) arm(fresh, caches);
   int32_t from = fresh.from;
