@@ -9,6 +9,7 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vela/error.h"
@@ -26,6 +27,17 @@ inline bool same_pose_at(Context& a, Context& b, double time) {
   sample(a, time, x);
   sample(b, time, y);
   return same_bits(x, y);
+}
+
+// `searched` reset, then sampled at `time` into `pose` on another thread: a context
+// decodes keys ahead only if nothing else was refreshed on its thread in between
+// (runtime/context.cpp), so a reference sampled here leaves the context compared with it
+// as it would be alone.
+inline void sample_searched_elsewhere(Context& searched, double time, std::vector<Transformf>& pose) {
+  std::thread([&] {
+    searched.reset();
+    sample(searched, time, pose);
+  }).join();
 }
 
 // Forward at 60 Hz over the loop's end, backward, random jumps, and past both ends.

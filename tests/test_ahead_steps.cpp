@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <random>
 #include <string>
-#include <thread>
 #include <tuple>
 #include <utility>
 #include <vector>
@@ -79,15 +79,6 @@ bool stepping(const Context::State& s) {
 }
 uint64_t steps_of(const Context::State& s) { return s.rotation_ahead->steps(); }  // (rotations')
 
-// `searched` reset, then sampled at `time` on another thread: a context decodes ahead
-// only when nothing else was refreshed on its thread in between (runtime/context.cpp).
-void search_elsewhere(Context& searched, double time, std::vector<Transformf>& pose) {
-  std::thread([&] {
-    searched.reset();
-    sample(searched, time, pose);
-  }).join();
-}
-
 // Adds to `steps` the frame steps taken from segments decoded ahead, over every
 // supported ISA.
 void expect_same_as_searching(const CompressedClip& clip, const std::string& what, uint64_t& steps) {
@@ -99,19 +90,30 @@ void expect_same_as_searching(const CompressedClip& clip, const std::string& wha
     Context forward(clip, clip.variant, isa), searched(clip, clip.variant, isa);
     for (const double t : times) {
       sample(forward, t, stepped_pose);
-      search_elsewhere(searched, t, searched_pose);
+      testing::sample_searched_elsewhere(searched, t, searched_pose);
       ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where << " t=" << t;
       ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where << " t=" << t;
       ASSERT_TRUE(same_windows(forward.state(), searched.state())) << where << " t=" << t;
     }
     steps += steps_of(forward.state());
-    // A jump from stepping leaves the queue: frame1 and the caches are written back.
+    // Leaving the queue writes back every stepped lane's frame1 and cache as a search
+    // leaves them.
+    double last = 0;
+    for (double t = 0.5 * clip.duration(); t < 0.6 * clip.duration(); t += 1.0 / 60)
+      sample(forward, last = t, stepped_pose);
+    ASSERT_EQ(forward.state().rotation_ahead->armed(), steps_of(forward.state()) > 0) << where;
+    testing::sample_searched_elsewhere(searched, last, searched_pose);
+    Context::State& s = forward.state();
+    s.rotation_ahead->disarm(s.rotation_caches, false);
+    s.translation_ahead->disarm(s.translation_caches, false);
+    s.scale_ahead->disarm(s.scale_caches, false);
+    ASSERT_TRUE(same_lanes(s, searched.state())) << where << " written back";
+    // So does a jump.
     for (double t = 0.5 * clip.duration(); t < 0.6 * clip.duration(); t += 1.0 / 60)
       sample(forward, t, stepped_pose);
-    ASSERT_EQ(forward.state().rotation_ahead->armed(), steps_of(forward.state()) > 0) << where;
     const double jump = 0.37 * clip.duration();
     sample(forward, jump, stepped_pose);
-    search_elsewhere(searched, jump, searched_pose);
+    testing::sample_searched_elsewhere(searched, jump, searched_pose);
     ASSERT_FALSE(stepping(forward.state())) << where;
     ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where;
     ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where;
@@ -122,7 +124,7 @@ void expect_same_as_searching(const CompressedClip& clip, const std::string& wha
     ASSERT_FALSE(stepping(forward.state())) << where;
     const double after = 0.6 * clip.duration();
     sample(forward, after, stepped_pose);
-    search_elsewhere(searched, after, searched_pose);
+    testing::sample_searched_elsewhere(searched, after, searched_pose);
     ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where;
     ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where;
   }
@@ -156,7 +158,7 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
 }
 
 // Contexts sampled in turn on one thread (a crowd) decode nothing ahead: each one's
-// queue would be out of the cache by its next step. Alone, the same context does.
+// queue would be out of the cache by its next step. A context sampled alone does.
 TEST(AheadSteps, ContextsSampledInTurnDoNotDecodeAhead) {
   const CompressedClip& clip = testing::compressed_synthetic(Codec::keyframe);
   Context a(clip), b(clip), alone(clip);
@@ -186,9 +188,31 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesOnRealClips) {
   }
 }
 
+// A seek that lands just past the fresh window (one frame on) is refreshed as before:
+// only a second forward step in a row decodes ahead.
+TEST(AheadSteps, ASeekJustPastTheWindowDecodesNothingAhead) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::keyframe, 17, 240);
+  Context context(clip);
+  std::vector<Transformf> pose(clip.num_joints());
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> any(0.2 * clip.duration(), 0.9 * clip.duration());
+  for (int i = 0; i < 100; ++i) {
+    const double t = any(rng);
+    sample(context, t, pose);
+    sample(context, t + 1.0 / clip.sample_rate, pose);  // (one forward step)
+    sample(context, 0.0, pose);                         // (a jump back: never a forward step)
+  }
+  EXPECT_EQ(steps_of(context.state()), 0u);
+  EXPECT_EQ(context.state().rotation_ahead->bytes(), 0u);
+  sample(context, 0.5, pose);  // (and two in a row do)
+  sample(context, 0.5 + 1.0 / clip.sample_rate, pose);
+  sample(context, 0.5 + 2.0 / clip.sample_rate, pose);
+  EXPECT_GT(steps_of(context.state()), 0u);
+}
+
 // A context that only seeks keeps no queue; one that plays forward keeps one of about
 // kSegmentsPerRefill segments (runtime/ahead_steps.cpp), not one per key.
-TEST(AheadSteps, QueueMemoryIsTakenAtTheFirstForwardStepAndStaysSmall) {
+TEST(AheadSteps, QueueMemoryIsTakenOnlyToDecodeAheadAndStaysSmall) {
   const CompressedClip& clip = testing::compressed_synthetic(Codec::keyframe, 17, 240);
   Context seeking(clip), playing(clip);
   std::vector<Transformf> pose(clip.num_joints());
@@ -199,7 +223,8 @@ TEST(AheadSteps, QueueMemoryIsTakenAtTheFirstForwardStepAndStaysSmall) {
   EXPECT_GT(bytes, 0u);
   size_t keys = 0;
   for (const codec::TrackView& view : playing.state().views.rotation) keys += view.frames.size();
-  // (13 floats a queued segment, velocity's at most; 2 × 128 segments, rounded up.)
+  // (13 floats a queued keyframe segment: 9 values, frame0, joint, track, key; 2 × 128
+  // segments, rounded up.)
   EXPECT_LE(bytes, 2 * 128 * 13 * sizeof(float) + 64 * 13 * sizeof(float)) << "for " << keys << " keys";
 }
 

@@ -123,8 +123,7 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
       for (const double t : times) {
         sample(tabled, t, with);
         sample(plain, t, without);
-        searched.reset();
-        sample(searched, t, by_search);
+        testing::sample_searched_elsewhere(searched, t, by_search);
         ASSERT_TRUE(same_bits(with, without)) << where << " t=" << t;
         ASSERT_TRUE(same_bits(without, by_search)) << where << " t=" << t;
         ASSERT_TRUE(same_lanes(tabled, searched)) << where << " t=" << t;

@@ -4,6 +4,7 @@
 #include <array>
 #include <cstring>
 #include <span>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -19,7 +20,7 @@ constexpr double kSegmentsPerRefill = 8.0 * double(simd::kKeyLanes);
 // A forward step that refreshes more segments than this (on average) fills its batches
 // already: decoding ahead would only add a copy a segment (131_01 and 131_02, 120 Hz
 // played at 60 Hz, ~28 segments a step: 0–11 % slower with it; the 24 Hz clips, 15–18:
-// 7–15 % faster).
+// 3–18 % faster).
 constexpr double kMostSegmentsAStep = 1.5 * double(simd::kKeyLanes);
 constexpr uint32_t kMaxHorizonFrames = 32;
 
@@ -51,7 +52,8 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
                                 const Store& lanes, Codec codec, uint32_t num_samples)
     : lanes_(lanes) {
   const std::vector<uint8_t> streams = KeyBatch<Segment>::written_streams(codec);
-  usable_ = !streams.empty() && streams.size() <= kMaxStreams && num_samples >= 2;
+  const size_t n = streams.size();
+  usable_ = (n == 6 || n == 9 || n == 12) && num_samples >= 2;  // (what step() unrolls)
   if (usable_) std::copy(streams.begin(), streams.end(), stream_index_);
   streams_ = streams.size();
   size_t segments = 0;
@@ -190,20 +192,24 @@ template <class Segment>
 bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
                                const simd::KernelTable& kernels, int32_t frame) {
   if (!usable_ || !(fresh.from < fresh.until) || (!armed_ && !forward_before_)) return false;
-  // (The frames since the last step or refresh, fresh.from: at 60 Hz, 1 of a 24 Hz clip, 2 of a
-  // 120 Hz one.)
+  // (The frames since the channel's latest segment start, fresh.from: at 60 Hz, 1 of a
+  // 24 Hz clip, 2 of a 120 Hz one; more after a pause, which only costs a refresh.)
   if (segments_per_frame_ * double(frame - fresh.from) > kMostSegmentsAStep) return false;
   if (capacity_ == 0) allocate();
   if (!armed_) arm(fresh, caches);
   int32_t from = fresh.from;
   try {
-    with_constant_width<12, 9, 6>(streams_, [&](auto streams) {
+    const auto step_through = [&](auto streams) {
       for (;;) {
         apply_through<streams>(frame, from);
         if (next_ < count_ || horizon_ >= last_start_) return;
         refill(batch, kernels);
       }
-    });
+    };
+    if constexpr (std::is_same_v<Segment, VectorSegment>)  // (value and velocity: 6 streams)
+      step_through(std::integral_constant<size_t, 6>{});
+    else  // (KeyBatch::written_streams: velocity 12, keyframe 9, expmap 6)
+      with_constant_width<12, 9, 6>(streams_, step_through);
   } catch (const Error&) {  // (a key the refill could not read: its segments stay uncopied)
     disarm(caches, false);
     return false;  // (the caller's refresh reports the key if and when playback reaches it)

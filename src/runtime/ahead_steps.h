@@ -14,7 +14,13 @@
 // bit those of the refresh they replace (the same kernels decode the same keys). What
 // only a search reads, the lanes' frame1 and the caches' segment, is left behind while
 // stepping and written when the queue is left (disarm()), so that a jump afterwards
-// searches the lanes as usual. A Context keeps the queue from its first forward step on
+// searches the lanes as usual. Three limits keep it where it gains (each measured:
+// bench/HISTORY.md, "Keys decoded ahead"): only a context refreshed twice in a row on its
+// thread (runtime/context.cpp: in a crowd the queue would be out of the cache by its next
+// step), only from its second forward step in a row (a seek landing just past the window
+// would decode a refill for nothing), and only for steps that begin, on average, at most a
+// batch and a half of segments (larger ones fill their batches already). A Context keeps
+// the queue from the first step it decodes ahead on
 // (room for a refill of about 128 segments: bytes(), 5–10 KB for the rotations of 13_07
 // and 81_18 with the keyframe, velocity and expmap codecs, 1.3 KB for their root's
 // translation).
@@ -49,12 +55,12 @@ class AheadSteps {
   // (`fresh`, as the lanes hold them), to `frame`: copies every queued segment begun up
   // to `frame` into its lane, decoding the next frames' segments when the queue runs
   // out, and sets `fresh` from the queue. False if the channel has an animated track no
-  // KeyBatch decodes, or at the first forward step after any other refresh (nothing
-  // done: see disarm()), or for steps that begin more segments than a batch and a half
-  // (their refresh fills its batches already), or if a key cannot be read (vela::Error, which a
-  // validated clip's keys never raise): the queue is then left, the lanes and caches as
-  // a refresh leaves them, and the caller's refresh reports the key when playback
-  // reaches it (each step tries again).
+  // KeyBatch decodes, at the first forward step after any other refresh (see disarm()),
+  // for a step that begins, by the channel's average, more than a batch and a half of
+  // segments, or if a key cannot be read (vela::Error, which a validated clip's keys
+  // never raise; each forward step tries again). The caller then disarm()s, writing back
+  // what a search reads, and refreshes the lanes (reporting an unreadable key only when
+  // playback reaches it).
   bool step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
             const simd::KernelTable& kernels, int32_t frame);
   // Leaves the queue, if stepping from it: writes each stepped lane's frame1 and its
@@ -71,7 +77,7 @@ class AheadSteps {
   void reset() { armed_ = forward_before_ = false; }
   uint64_t steps() const { return steps_; }  // calls of step() that stepped (for tests)
   bool armed() const { return armed_; }      // stepping from the queue (frame1 left behind)
-  // Memory held by the queue: none until the first forward step.
+  // Memory held by the queue: none until the first step decoded ahead.
   size_t bytes() const { return capacity_ * sizeof(float) * (streams_ + 1 + 3); }
 
  private:

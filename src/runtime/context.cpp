@@ -1,10 +1,8 @@
 // Context: construction (pool layout), invalidation and the refresh of stale lanes.
 #include <algorithm>
 #include <cstring>
-#include <limits>
 #include <new>
 #include <string>
-#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -381,8 +379,9 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
   };
   // Playing forward, from the segments decoded ahead; else (disarming them) refreshed.
   // Only a context refreshed twice in a row on this thread decodes ahead: in a crowd
-  // (contexts sampled in turn) a queue is out of the cache by its next step, and its
-  // reads cost more than they spare (1000 instances, bench_crowd.cpp: 22–38 % slower).
+  // (decoding contexts sampled in turn; table contexts do not count) a queue is out of the
+  // cache by its next step, and its reads cost more than they spare (1000 instances,
+  // bench_crowd.cpp: 22–38 % slower).
   static thread_local const State* last_refreshed = nullptr;
   const bool hot = std::exchange(last_refreshed, this) == this;
   const auto stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {

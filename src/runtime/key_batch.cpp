@@ -142,7 +142,7 @@ void write_poses(const Lanes& lanes, size_t l, size_t j, RotationStore& out) {
   }
 }
 
-// (The keyframe codec's rate is written by flush_as, from the segment's frames.)
+// (The keyframe codec's rate is written by flush() and decode_run(), from the segment's frames.)
 void write(const simd::KeyframeKeys& lanes, size_t l, size_t joint, RotationStore& out) {
   write_poses(lanes, l, joint, out);
 }
@@ -242,6 +242,14 @@ bool rotation_taken(const codec::TrackView& view) {
   return false;
 }
 
+// One set of lanes per thread and kind, hot in cache whichever Context runs (lanes past
+// a batch's count hold what an earlier batch left, or zeros: computed and ignored).
+template <class Lanes>
+Lanes& thread_lanes() {
+  static thread_local Lanes lanes{};
+  return lanes;
+}
+
 }  // namespace
 
 template <class Segment>
@@ -282,14 +290,7 @@ uint32_t KeyBatch<Segment>::prepare(const codec::TrackView& view) {
 }
 
 // (Its loop stages a key a lane, the most frequent work of a refill: stage() is inlined
-// into it.) One set of lanes per thread and kind, hot in cache whichever Context runs (lanes
-// past a batch's count hold what an earlier batch left, or zeros: computed and ignored).
-template <class Lanes>
-Lanes& thread_lanes() {
-  static thread_local Lanes lanes{};
-  return lanes;
-}
-
+// into it.)
 template <class Segment>
 template <class Lanes, class At, class Written>
 void KeyBatch<Segment>::decode_batches(void (*decode)(Lanes&), size_t count, At at, Written written) {
