@@ -15,6 +15,7 @@
 
 #include "codec/track_view.h"
 #include "data_dir.h"
+#include "lane_windows.h"
 #include "runtime/ahead_steps.h"
 #include "runtime/context_state.h"
 #include "runtime/segment_table_rows.h"
@@ -61,19 +62,6 @@ bool same_lanes(const Context::State& x, const Context::State& y) {
                       x.scale_ahead->armed());
 }
 
-// Each channel's window of fresh frames is what the searched context's lanes say.
-bool same_windows(const Context::State& x, const Context::State& y) {
-  bool all = true;
-  for (const auto& [fresh, frame0, frame1] :
-       {std::tuple{x.fresh_rotation, y.rotation.frame0, y.rotation.frame1},
-        std::tuple{x.fresh_translation, y.translation.frame0, y.translation.frame1},
-        std::tuple{x.fresh_scale, y.scale.frame0, y.scale.frame1}}) {
-    const simd::FrameWindow w = y.kernels->frame_window(frame0, frame1, y.padded);
-    all = all && fresh.from == w.from && fresh.until == w.until;
-  }
-  return all;
-}
-
 bool stepping(const Context::State& s) {
   return s.rotation_ahead->armed() || s.translation_ahead->armed() || s.scale_ahead->armed();
 }
@@ -93,7 +81,7 @@ void expect_same_as_searching(const CompressedClip& clip, const std::string& wha
       testing::sample_searched_elsewhere(searched, t, searched_pose);
       ASSERT_TRUE(same_bits(stepped_pose, searched_pose)) << where << " t=" << t;
       ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where << " t=" << t;
-      ASSERT_TRUE(same_windows(forward.state(), searched.state())) << where << " t=" << t;
+      ASSERT_TRUE(testing::windows_match_lanes(forward.state(), searched.state())) << where << " t=" << t;
     }
     steps += steps_of(forward.state());
     // Leaving the queue writes back every stepped lane's frame1 and cache as a search

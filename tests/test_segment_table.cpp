@@ -17,6 +17,7 @@
 
 #include "codec/track_view.h"
 #include "data_dir.h"
+#include "lane_windows.h"
 #include "runtime/context_state.h"
 #include "runtime/segment_fetch.h"
 #include "runtime/segment_table_rows.h"
@@ -62,23 +63,6 @@ bool same_lanes(Context& tabled, Context& plain) {
     all = all && same(v->frame0, w->frame0) && same_or_behind(v->frame0, v->frame1, w->frame1);
     for (size_t slot = 0; slot < runtime::kVectorLaneStreams; ++slot)
       all = all && same(runtime::lane_streams(*v)[slot], runtime::lane_streams(*w)[slot]);
-  }
-  return all;
-}
-
-// Each channel's window of fresh frames is what the lanes of `lanes` (a decoding
-// context at the same time, whose frames are the segments') say (simd frame_window):
-// no wider (a stale lane would be played), no narrower (a refresh would search for
-// nothing).
-bool windows_match_lanes(Context& context, Context& lanes) {
-  const Context::State &x = context.state(), &y = lanes.state();
-  bool all = true;
-  for (const auto& [fresh, frame0, frame1] :
-       {std::tuple{x.fresh_rotation, y.rotation.frame0, y.rotation.frame1},
-        std::tuple{x.fresh_translation, y.translation.frame0, y.translation.frame1},
-        std::tuple{x.fresh_scale, y.scale.frame0, y.scale.frame1}}) {
-    const simd::FrameWindow w = y.kernels->frame_window(frame0, frame1, y.padded);
-    all = all && fresh.from == w.from && fresh.until == w.until;
   }
   return all;
 }
@@ -129,8 +113,8 @@ void expect_same_bits_from_table(const CompressedClip& clip, const std::vector<V
         ASSERT_TRUE(same_lanes(tabled, searched)) << where << " t=" << t;
         // (A decoding context playing forward also steps its lanes, from segments decoded
         // ahead, and leaves their frame1 behind until it leaves them: runtime/ahead_steps.h.)
-        ASSERT_TRUE(windows_match_lanes(tabled, searched)) << where << " t=" << t;
-        ASSERT_TRUE(windows_match_lanes(plain, searched)) << where << " t=" << t;
+        ASSERT_TRUE(testing::windows_match_lanes(tabled.state(), searched.state())) << where << " t=" << t;
+        ASSERT_TRUE(testing::windows_match_lanes(plain.state(), searched.state())) << where << " t=" << t;
         stepped_behind = std::max(stepped_behind, lanes_behind(tabled));
       }
       // Playing forward stepped onto key frames without searching the lanes, and left

@@ -172,18 +172,20 @@ void write(const simd::VectorKeys& lanes, size_t l, size_t joint, VectorStore& o
 // are computed and ignored: runtime/ahead_steps.h).
 void copy_lanes(float* to, const float* from) { std::memcpy(to, from, simd::kKeyLanes * sizeof(float)); }
 
-void write_run(const simd::KeyframeKeys& lanes, size_t at, RotationStore& out) {
+template <class Lanes>
+void write_poses_run(const Lanes& lanes, size_t at, RotationStore& out) {
   for (int c = 0; c < 4; ++c) {
     copy_lanes(out.a[c] + at, lanes.a[c]);
     copy_lanes(out.b[c] + at, lanes.b[c]);
   }
 }
 
+void write_run(const simd::KeyframeKeys& lanes, size_t at, RotationStore& out) {
+  write_poses_run(lanes, at, out);
+}
+
 void write_run(const simd::VelocityKeys& lanes, size_t at, RotationStore& out) {
-  for (int c = 0; c < 4; ++c) {
-    copy_lanes(out.a[c] + at, lanes.a[c]);
-    copy_lanes(out.b[c] + at, lanes.b[c]);
-  }
+  write_poses_run(lanes, at, out);
   for (int c = 0; c < 3; ++c) copy_lanes(out.c[c] + at, lanes.c[c]);
   copy_lanes(out.rate + at, lanes.rate);
 }
