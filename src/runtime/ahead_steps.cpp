@@ -19,8 +19,8 @@ namespace {
 constexpr double kSegmentsPerRefill = 8.0 * double(simd::kKeyLanes);
 // A forward step that refreshes more segments than this (on average) fills its batches
 // already: decoding ahead would only add a copy a segment (131_01 and 131_02, 120 Hz
-// played at 60 Hz, ~28 segments a step: 0–11 % slower with it; the 24 Hz clips, 15–18:
-// 3–18 % faster).
+// played at 60 Hz, ~28 segments a step: 1–11 % slower with it; the 24 Hz clips, 15–18:
+// 3–15 % faster).
 constexpr double kMostSegmentsAStep = 1.5 * double(simd::kKeyLanes);
 constexpr uint32_t kMaxHorizonFrames = 32;
 
@@ -74,7 +74,7 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
       uint32_t(std::clamp(kSegmentsPerRefill / segments_per_frame_, 1.0, double(kMaxHorizonFrames)));
 }
 
-// (Once, at the first forward step: a context that only seeks keeps no queue.)
+// (Once, at the first step decoded ahead: a context that only seeks keeps no queue.)
 template <class Segment>
 void AheadSteps<Segment>::allocate() {
   size_t capacity = 0;

@@ -67,7 +67,7 @@ class AheadSteps {
   // cache's segment, then forgets what is queued (the lanes are then refreshed another
   // way, a forward step if `forward`). The queue is armed only at the second forward step
   // in a row: a seek that lands a few frames past the window (random access, ~1 call in
-  // 70 on the shared clips) decodes nothing ahead.
+  // 56 on 13_07) decodes nothing ahead.
   void disarm(std::vector<Cache>& caches, bool forward) {
     if (armed_) write_back(caches);
     armed_ = false;
