@@ -377,27 +377,27 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
     fetch_rotation(view, bind[j].rotation, lookup_frame, cache);
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
-  // Playing forward, from the segments decoded ahead; else (disarming them) refreshed.
+  // Fresh, or stepped forward from the segments decoded ahead; else (disarming them) refreshed.
   // Only a context refreshed twice in a row on this thread decodes ahead: in a crowd
   // (decoding contexts sampled in turn; table contexts do not count) a queue is out of the
   // cache by its next step, and its reads cost more than they spare (1000 instances,
   // bench_crowd.cpp: 22–38 % slower).
   static thread_local const State* last_refreshed = nullptr;
   const bool hot = std::exchange(last_refreshed, this) == this;
-  const auto stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {
+  const auto fresh_or_stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {
     if (fresh.contains(frame)) return true;
     const bool forward = hot && stepping_forward(fresh, lookup_frame);
     if (forward && ahead.step(fresh, caches, batch, *kernels, frame)) return true;
     ahead.disarm(caches, forward);
     return false;
   };
-  if (!stepped(*rotation_ahead, fresh_rotation, rotation_caches, *rotation_keys))
+  if (!fresh_or_stepped(*rotation_ahead, fresh_rotation, rotation_caches, *rotation_keys))
     refresh_channel(*this, fresh_rotation, rotation.frame0, rotation.frame1, frame, refresh_rotation,
                     flush_queued);
   const auto refresh_vectors = [&](FreshFrames& fresh, VectorStore& store,
                                    const std::vector<codec::TrackView>& tracks,
                                    std::vector<VectorCache>& caches, auto bind_of, auto& ahead) {
-    if (stepped(ahead, fresh, caches, *vector_keys)) return;
+    if (fresh_or_stepped(ahead, fresh, caches, *vector_keys)) return;
     refresh_channel(
         *this, fresh, store.frame0, store.frame1, frame,
         [&](size_t j) {
