@@ -221,6 +221,17 @@ std::vector<uint8_t> rotation_streams_written(Codec codec) {
   return {};
 }
 
+// The keyframe codec's lane rate, from its segment's frames (the other codecs' kernels
+// compute theirs: nothing to write). Overloads, not `if constexpr` in the generic lambdas
+// that call them: clang checks a discarded branch's expressions that do not depend on the
+// lambda's own parameters.
+void write_keyframe_rate(const simd::KeyframeKeys&, RotationStore& out, size_t lane, uint32_t frame0,
+                         uint32_t frame1) {
+  out.rate[lane] = keyframe_rate(frame0, frame1);
+}
+template <class Lanes, class Store>
+void write_keyframe_rate(const Lanes&, Store&, size_t, uint32_t, uint32_t) {}
+
 // (A key's fields are read at once: 64 bits at most together.)
 bool range_fields_within(const codec::TrackView& view) {
   const int b0 = view.header.bits[0], b1 = view.header.bits[1], b2 = view.header.bits[2];
@@ -341,8 +352,7 @@ void KeyBatch<Segment>::flush(const simd::KernelTable& kernels, Store& out) {
           const uint32_t frame0 = view.frames[p.key], frame1 = view.frames[p.key + 1];
           // (A validated clip's key frames increase up to its last frame,
           // runtime::validated_track_views: frame1 is never kForever here.)
-          if constexpr (std::is_same_v<std::decay_t<decltype(lanes)>, simd::KeyframeKeys>)
-            out.rate[p.joint] = keyframe_rate(frame0, frame1);
+          write_keyframe_rate(lanes, out, p.joint, frame0, frame1);
           out.frame0[p.joint] = stream_frame(frame0);
           out.frame1[p.joint] = stream_frame(frame1);
           p.segment->key = p.key;
@@ -369,8 +379,7 @@ void KeyBatch<Segment>::decode_run(const simd::KernelTable& kernels, const uint3
       for (size_t l = 0; l < lanes.count; ++l) {
         const std::span<const uint32_t> frames = tracks_[tracks[begin + l]].view->frames;
         const uint32_t key = keys[begin + l], frame0 = frames[key];
-        if constexpr (std::is_same_v<std::decay_t<decltype(lanes)>, simd::KeyframeKeys>)
-          out.rate[begin + l] = keyframe_rate(frame0, frames[key + 1]);
+        write_keyframe_rate(lanes, out, begin + l, frame0, frames[key + 1]);
         out.frame0[begin + l] = stream_frame(frame0);
       }
     });
