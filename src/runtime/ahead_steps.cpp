@@ -24,15 +24,6 @@ constexpr double kSegmentsPerRefill = 8.0 * double(simd::kKeyLanes);
 constexpr double kMostSegmentsAStep = 1.5 * double(simd::kKeyLanes);
 constexpr uint32_t kMaxHorizonFrames = 32;
 
-// Where a Store keeps the pointer of each stream lane_streams() lists.
-std::array<float**, kRotationLaneStreams> stream_pointers(RotationStore& r) {
-  return {&r.a[0], &r.a[1], &r.a[2], &r.a[3], &r.b[0], &r.b[1], &r.b[2], &r.b[3],
-          &r.c[0], &r.c[1], &r.c[2], &r.d[0], &r.d[1], &r.d[2], &r.rate};
-}
-std::array<float**, kVectorLaneStreams> stream_pointers(VectorStore& v) {
-  return {&v.value[0], &v.value[1], &v.value[2], &v.velocity[0], &v.velocity[1], &v.velocity[2]};
-}
-
 // The most segments of a track of key frames `frames` that begin in any `window` frames
 // (its most in one refill).
 size_t most_begun_within(std::span<const uint32_t> frames, uint32_t window) {
@@ -87,10 +78,15 @@ void AheadSteps<Segment>::allocate() {
   std::vector<uint32_t> joints(capacity), batch_tracks(capacity), keys(capacity);
   std::vector<uint32_t> next_key(tracks_.size()), next_frame(tracks_.size());
   Store queue{};
-  const auto pointers = stream_pointers(queue);
+  const auto pointers = lane_stream_slots(queue);
   for (size_t k = 0; k < streams_; ++k)
     *pointers[stream_index_[k]] = reinterpret_cast<float*>(pool.get() + stream_bytes * k);
   queue.frame0 = reinterpret_cast<int32_t*>(pool.get() + stream_bytes * streams_);
+  const auto lanes = lane_streams(lanes_);
+  for (size_t k = 0; k < streams_; ++k) {
+    to_[k] = lanes[stream_index_[k]];
+    from_[k] = *pointers[stream_index_[k]];
+  }
   pool_ = std::move(pool);  // (the members only once every allocation has succeeded)
   queue_ = queue;
   joints_ = std::move(joints);
@@ -157,13 +153,11 @@ void AheadSteps<Segment>::apply_through(int32_t frame, int32_t& from) {
   uint32_t last = next_;
   while (last < count_ && frame0[last] <= frame) ++last;
   if (last == next_) return;
-  const auto lanes = lane_streams(lanes_);
-  const auto queued = lane_streams(queue_);
   const uint32_t* const joints = joints_.data();
   const auto copy = [&](auto* to, const auto* source) {
     for (uint32_t p = next_; p < last; ++p) to[joints[p]] = source[p];
   };
-  for (size_t k = 0; k < kStreams; ++k) copy(lanes[stream_index_[k]], queued[stream_index_[k]]);
+  for (size_t k = 0; k < kStreams; ++k) copy(to_[k], from_[k]);
   copy(lanes_.frame0, frame0);
   from = frame0[last - 1];
   next_ = last;

@@ -108,6 +108,8 @@ class AheadSteps {
   Store lanes_{};
   size_t streams_ = 0;  // copied by a step: KeyBatch::written_streams() (but the frames) …
   uint8_t stream_index_[kMaxStreams] = {};  // … as indices into lane_streams() of a Store
+  float* to_[kMaxStreams] = {};             // those streams of lanes_ …
+  const float* from_[kMaxStreams] = {};     // … and of queue_ (set with it)
 
   // The queue: segments [next_, count_) of the last refill, in frame order, each in lane
   // p of queue_ (its values and frame0; only the streams a step copies), its joint, its

@@ -5,6 +5,8 @@
 #include <cstring>
 #include <limits>
 #include <span>
+#include <tuple>
+#include <type_traits>
 #include <utility>
 
 #include "codec/chain_math.h"
@@ -132,93 +134,71 @@ template <class Track>
   lanes.inverse_frames[l] = span < kInverseFrames.size() ? kInverseFrames[span] : 1.0 / double(span);
 }
 
-// Lane l's constants into joint j's lane of `out`, as write_rotation and write_vector
-// write them.
-template <class Lanes>
-void write_poses(const Lanes& lanes, size_t l, size_t j, RotationStore& out) {
+// Each stream of `out` a batch's results go to, with the lanes' array it takes, as
+// copy(stream, lanes' array), as write_rotation and write_vector write them (the keyframe
+// codec's rate comes from the frames: write_keyframe_rate). The one list of them: write(),
+// write_run() and KeyBatch::written_streams() follow it.
+template <class Lanes, class Copy>
+void for_each_pose_output(const Lanes& lanes, RotationStore& out, Copy copy) {
   for (int c = 0; c < 4; ++c) {
-    out.a[c][j] = lanes.a[c][l];
-    out.b[c][j] = lanes.b[c][l];
+    copy(out.a[c], lanes.a[c]);
+    copy(out.b[c], lanes.b[c]);
   }
 }
-
-// (The keyframe codec's rate is written by flush() and decode_run(), from the segment's frames.)
-void write(const simd::KeyframeKeys& lanes, size_t l, size_t joint, RotationStore& out) {
-  write_poses(lanes, l, joint, out);
+template <class Copy>
+void for_each_output(const simd::KeyframeKeys& lanes, RotationStore& out, Copy copy) {
+  for_each_pose_output(lanes, out, copy);
 }
-
-void write(const simd::VelocityKeys& lanes, size_t l, size_t joint, RotationStore& out) {
-  write_poses(lanes, l, joint, out);
-  for (int c = 0; c < 3; ++c) out.c[c][joint] = lanes.c[c][l];
-  out.rate[joint] = lanes.rate[l];
+template <class Copy>
+void for_each_output(const simd::VelocityKeys& lanes, RotationStore& out, Copy copy) {
+  for_each_pose_output(lanes, out, copy);
+  for (int c = 0; c < 3; ++c) copy(out.c[c], lanes.c[c]);
+  copy(out.rate, lanes.rate);
 }
-
-void write(const simd::VectorKeys& lanes, size_t l, size_t joint, RotationStore& out) {  // expmap
+template <class Copy>
+void for_each_output(const simd::VectorKeys& lanes, RotationStore& out, Copy copy) {  // expmap
   for (int c = 0; c < 3; ++c) {
-    out.c[c][joint] = lanes.v0[c][l];
-    out.d[c][joint] = lanes.delta[c][l];
+    copy(out.c[c], lanes.v0[c]);
+    copy(out.d[c], lanes.delta[c]);
+  }
+}
+template <class Copy>
+void for_each_output(const simd::VectorKeys& lanes, VectorStore& out, Copy copy) {
+  for (int c = 0; c < 3; ++c) {
+    copy(out.value[c], lanes.v0[c]);
+    copy(out.velocity[c], lanes.delta[c]);
   }
 }
 
-void write(const simd::VectorKeys& lanes, size_t l, size_t joint, VectorStore& out) {
-  for (int c = 0; c < 3; ++c) {
-    out.value[c][joint] = lanes.v0[c][l];
-    out.velocity[c][joint] = lanes.delta[c][l];
-  }
+// Lane l's results into joint j's lane of `out`.
+template <class Lanes, class Store>
+void write(const Lanes& lanes, size_t l, size_t j, Store& out) {
+  for_each_output(lanes, out, [&](float* to, const float* from) { to[j] = from[l]; });
 }
 
 // A batch's results, lanes [0, kKeyLanes) of `lanes`, into lanes [at, at + kKeyLanes)
-// of `out` as whole vectors (the streams write() writes; a run's lanes past its count
-// are computed and ignored: runtime/ahead_steps.h).
-void copy_lanes(float* to, const float* from) { std::memcpy(to, from, simd::kKeyLanes * sizeof(float)); }
-
-template <class Lanes>
-void write_poses_run(const Lanes& lanes, size_t at, RotationStore& out) {
-  for (int c = 0; c < 4; ++c) {
-    copy_lanes(out.a[c] + at, lanes.a[c]);
-    copy_lanes(out.b[c] + at, lanes.b[c]);
-  }
+// of `out` as whole vectors (a run's lanes past its count are computed and ignored:
+// runtime/ahead_steps.h).
+template <class Lanes, class Store>
+void write_run(const Lanes& lanes, size_t at, Store& out) {
+  for_each_output(lanes, out, [&](float* to, const float* from) {
+    std::memcpy(to + at, from, simd::kKeyLanes * sizeof(float));
+  });
 }
 
-void write_run(const simd::KeyframeKeys& lanes, size_t at, RotationStore& out) {
-  write_poses_run(lanes, at, out);
-}
-
-void write_run(const simd::VelocityKeys& lanes, size_t at, RotationStore& out) {
-  write_poses_run(lanes, at, out);
-  for (int c = 0; c < 3; ++c) copy_lanes(out.c[c] + at, lanes.c[c]);
-  copy_lanes(out.rate + at, lanes.rate);
-}
-
-void write_run(const simd::VectorKeys& lanes, size_t at, RotationStore& out) {  // expmap
-  for (int c = 0; c < 3; ++c) {
-    copy_lanes(out.c[c] + at, lanes.v0[c]);
-    copy_lanes(out.d[c] + at, lanes.delta[c]);
-  }
-}
-
-void write_run(const simd::VectorKeys& lanes, size_t at, VectorStore& out) {
-  for (int c = 0; c < 3; ++c) {
-    copy_lanes(out.value[c] + at, lanes.v0[c]);
-    copy_lanes(out.velocity[c] + at, lanes.delta[c]);
-  }
-}
-
-// The streams write() and write_run() write, as lane_streams() indices.
-std::vector<uint8_t> rotation_streams_written(Codec codec) {
-  switch (codec) {
-    case Codec::keyframe:  // a, b; rate (from the frames)
-      return {kSlotA,     kSlotA + 1, kSlotA + 2, kSlotA + 3, kSlotB,
-              kSlotB + 1, kSlotB + 2, kSlotB + 3, kSlotRate};
-    case Codec::velocity:  // a, b, c, rate
-      return {kSlotA,     kSlotA + 1, kSlotA + 2, kSlotA + 3, kSlotB,     kSlotB + 1,
-              kSlotB + 2, kSlotB + 3, kSlotC,     kSlotC + 1, kSlotC + 2, kSlotRate};
-    case Codec::expmap:  // c = v0, d = delta
-      return {kSlotC, kSlotC + 1, kSlotC + 2, kSlotD, kSlotD + 1, kSlotD + 2};
-    case Codec::velocity_chained:
-      break;
-  }
-  return {};
+// The lane_streams() indices for_each_output writes for Lanes, and the keyframe rate's.
+template <class Store, class Lanes>
+std::vector<uint8_t> streams_written(const Lanes& lanes) {
+  Store store{};
+  const auto slots = lane_stream_slots(store);
+  std::array<float, std::tuple_size_v<std::remove_const_t<decltype(slots)>>>
+      marks{};  // (stream k at marks[k])
+  for (size_t k = 0; k < slots.size(); ++k) *slots[k] = &marks[k];
+  std::vector<uint8_t> streams;
+  for_each_output(lanes, store,
+                  [&](float* to, const float*) { streams.push_back(uint8_t(to - marks.data())); });
+  if constexpr (std::is_same_v<Lanes, simd::KeyframeKeys>) streams.push_back(kSlotRate);
+  return streams;
 }
 
 // The keyframe codec's lane rate, from its segment's frames (the other codecs' kernels
@@ -276,10 +256,19 @@ bool KeyBatch<Segment>::takes(const codec::TrackView& view) {
 
 template <class Segment>
 std::vector<uint8_t> KeyBatch<Segment>::written_streams(Codec codec) {
-  if constexpr (std::is_same_v<Segment, RotationSegment>)
-    return rotation_streams_written(codec);
-  else  // value, velocity
-    return codec == Codec::velocity_chained ? std::vector<uint8_t>{} : std::vector<uint8_t>{0, 1, 2, 3, 4, 5};
+  if (codec == Codec::velocity_chained) return {};
+  if constexpr (std::is_same_v<Segment, VectorSegment>) {
+    return streams_written<VectorStore>(thread_lanes<simd::VectorKeys>());
+  } else {
+    switch (codec) {
+      case Codec::keyframe:
+        return streams_written<RotationStore>(thread_lanes<simd::KeyframeKeys>());
+      case Codec::velocity:
+        return streams_written<RotationStore>(thread_lanes<simd::VelocityKeys>());
+      default:  // expmap
+        return streams_written<RotationStore>(thread_lanes<simd::VectorKeys>());
+    }
+  }
 }
 
 template <class Segment>

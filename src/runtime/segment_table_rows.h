@@ -7,6 +7,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <span>
+#include <tuple>
+#include <type_traits>
 #include <vector>
 
 #include "runtime/context_state.h"
@@ -22,12 +24,22 @@ inline constexpr size_t kRotationLaneStreams = 15;
 inline constexpr size_t kVectorLaneStreams = 6;
 enum RotationSlot : uint8_t { kSlotA = 0, kSlotB = 4, kSlotC = 8, kSlotD = 11, kSlotRate = 14 };
 
-inline std::array<float*, kRotationLaneStreams> lane_streams(const RotationStore& r) {
-  return {r.a[0], r.a[1], r.a[2], r.a[3], r.b[0], r.b[1], r.b[2], r.b[3],
-          r.c[0], r.c[1], r.c[2], r.d[0], r.d[1], r.d[2], r.rate};
+// Where a Store keeps each stream's pointer, in that order (the one list of it) …
+inline std::array<float**, kRotationLaneStreams> lane_stream_slots(RotationStore& r) {
+  return {&r.a[0], &r.a[1], &r.a[2], &r.a[3], &r.b[0], &r.b[1], &r.b[2], &r.b[3],
+          &r.c[0], &r.c[1], &r.c[2], &r.d[0], &r.d[1], &r.d[2], &r.rate};
 }
-inline std::array<float*, kVectorLaneStreams> lane_streams(const VectorStore& v) {
-  return {v.value[0], v.value[1], v.value[2], v.velocity[0], v.velocity[1], v.velocity[2]};
+inline std::array<float**, kVectorLaneStreams> lane_stream_slots(VectorStore& v) {
+  return {&v.value[0], &v.value[1], &v.value[2], &v.velocity[0], &v.velocity[1], &v.velocity[2]};
+}
+// … and the streams themselves.
+template <class Store>
+auto lane_streams(const Store& store) {
+  Store copy = store;
+  const auto slots = lane_stream_slots(copy);
+  std::array<float*, std::tuple_size_v<std::remove_const_t<decltype(slots)>>> streams;
+  for (size_t k = 0; k < slots.size(); ++k) streams[k] = *slots[k];
+  return streams;
 }
 
 // One channel (rotations, translations or scales) of a clip: each track's segments,
