@@ -132,7 +132,7 @@ double segments_per_frame(const CompressedClip& clip) {
 }
 
 TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
-  for (const Codec codec : {Codec::velocity, Codec::expmap, Codec::keyframe}) {
+  for (const Codec codec : {Codec::velocity, Codec::expmap, Codec::keyframe, Codec::velocity_chained}) {
     const std::string what = std::string("synthetic ") + codec_name(codec);
     EXPECT_GT(steps_playing(testing::compressed_synthetic(codec), what), 0u) << what;
     // A frame step of more segments than a batch and a half is refreshed as before (its
@@ -141,8 +141,42 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
     ASSERT_GT(segments_per_frame(dense), 24.0) << what;
     EXPECT_EQ(steps_playing(dense, what + " 70 joints"), 0u) << what;
   }
-  // velocity_chained's tracks cross in their own batch (runtime/chain_crossings.h).
-  EXPECT_EQ(steps_playing(testing::compressed_synthetic(Codec::velocity_chained), "chained"), 0u);
+}
+
+// Forward playback with hitches (a few frames at once), short jumps back and another
+// context sampled in between: a velocity_chained context leaves its queue with its
+// cursors ahead of its lanes, and starts again only once each is back at its lane's key.
+void expect_interrupted_playback_searched(const CompressedClip& clip, const std::string& what) {
+  for (const Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    const std::string where = what + " " + isa_name(isa);
+    Context forward(clip, clip.variant, isa), searched(clip, clip.variant, isa), other(clip, clip.variant, isa);
+    std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+    double t = 0;
+    for (int i = 0; t < clip.duration(); ++i) {
+      t += i % 23 == 0 ? 3.3 / clip.sample_rate : i % 41 == 0 ? -5.0 / clip.sample_rate : 1.0 / 60;
+      if (i % 17 == 0) sample(other, t, a);
+      sample(forward, t, a);
+      testing::sample_searched_elsewhere(searched, t, b);
+      ASSERT_TRUE(same_bits(a, b)) << where << " t=" << t;
+      ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where << " t=" << t;
+    }
+    EXPECT_GT(steps_of(forward.state()), 0u) << where;
+  }
+}
+
+TEST(AheadSteps, InterruptedChainedPlaybackPlaysTheSearchedBits) {
+  expect_interrupted_playback_searched(testing::compressed_synthetic(Codec::velocity_chained, 17, 240),
+                                       "synthetic");
+}
+
+TEST(AheadSteps, InterruptedChainedPlaybackPlaysTheSearchedBitsOnARealClip) {
+  VELA_REQUIRE_DATA();
+  CompressSettings settings;
+  settings.codec = Codec::velocity_chained;
+  settings.variant = default_variant(settings.codec);
+  expect_interrupted_playback_searched(
+      compress(read_clip(testing::data_dir() + "/acl/13_07.acl.sjson"), settings).clip, "13_07");
 }
 
 // Contexts sampled in turn on one thread (a crowd) decode nothing ahead: each one's
@@ -166,7 +200,7 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesOnRealClips) {
   for (const char* name : {"13_07", "09_02_with_rising_scale"}) {
     const std::string path = testing::data_dir() + "/acl/" + name + ".acl.sjson";
     const RawClip raw = read_clip(path);
-    for (const Codec codec : {Codec::velocity, Codec::keyframe, Codec::expmap}) {
+    for (const Codec codec : {Codec::velocity, Codec::keyframe, Codec::expmap, Codec::velocity_chained}) {
       CompressSettings settings;
       settings.codec = codec;
       settings.variant = default_variant(codec);

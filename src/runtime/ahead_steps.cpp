@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cstdint>
 #include <cstring>
+#include <optional>
 #include <span>
 #include <type_traits>
 #include <utility>
@@ -40,9 +42,13 @@ size_t most_begun_within(std::span<const uint32_t> frames, uint32_t window) {
 
 template <class Segment>
 AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, const std::vector<Cache>& caches,
-                                const Store& lanes, Codec codec, uint32_t num_samples)
+                                const Store& lanes, Codec codec, uint32_t num_samples,
+                                ChainCrossingBatch* chains)
     : lanes_(lanes) {
-  const std::vector<uint8_t> streams = KeyBatch<Segment>::written_streams(codec);
+  const bool chained = codec == Codec::velocity_chained && chains;
+  if (chained) chains_ = chains;
+  // (A chain step writes the velocity codec's streams: a, b, c and rate.)
+  const std::vector<uint8_t> streams = KeyBatch<Segment>::written_streams(chained ? Codec::velocity : codec);
   const size_t n = streams.size();
   usable_ = (n == 6 || n == 9 || n == 12) && num_samples >= 2;  // (what step() unrolls)
   if (usable_) std::copy(streams.begin(), streams.end(), stream_index_);
@@ -51,7 +57,10 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
   track_of_joint_.resize(views.size());
   for (size_t j = 0; j < views.size(); ++j) {
     if (views[j].header.kind != TrackKind::animated) continue;  // (never stale: its lane is written once)
-    if (caches[j].batch_track == kNotBatched || views[j].frames.size() < 2) usable_ = false;
+    const bool decoded = chained ? chained_animated(views[j]) && caches[j].chain : caches[j].batch_track != kNotBatched;
+    if (!decoded || views[j].frames.size() < 2) usable_ = false;
+    if constexpr (std::is_same_v<Segment, RotationSegment>)
+      if (chained) slots_.push_back(caches[j].chain);
     track_of_joint_[j] = uint32_t(tracks_.size());
     tracks_.push_back({&views[j], uint32_t(j), caches[j].batch_track});
     segments += views[j].frames.size() - 1;
@@ -77,6 +86,8 @@ void AheadSteps<Segment>::allocate() {
   std::memset(pool.get(), 0, bytes);
   std::vector<uint32_t> joints(capacity), batch_tracks(capacity), keys(capacity);
   std::vector<uint32_t> next_key(tracks_.size()), next_frame(tracks_.size());
+  std::vector<uint32_t> run_positions(chains_ ? capacity : 0), run_first(chains_ ? tracks_.size() : 0);
+  runs_.reserve(chains_ ? tracks_.size() : 0);
   Store queue{};
   const auto pointers = lane_stream_slots(queue);
   for (size_t k = 0; k < streams_; ++k)
@@ -94,22 +105,39 @@ void AheadSteps<Segment>::allocate() {
   keys_ = std::move(keys);
   next_key_ = std::move(next_key);
   next_frame_ = std::move(next_frame);
+  run_positions_ = std::move(run_positions);
+  run_first_ = std::move(run_first);
   capacity_ = capacity;
+}
+
+// A chained track's cursor is at its lane's key after any refresh of that lane (the
+// cache's segment is not kept for it); not if its cursor was left ahead when the queue
+// was left (disarm()) and its lane was not refreshed since.
+template <class Segment>
+uint32_t AheadSteps<Segment>::lane_key(size_t i, const std::vector<Cache>& caches) const {
+  const Track& t = tracks_[i];
+  if (!chains_) return caches[t.joint].segment.key;
+  const std::optional<codec::RotationChainCursor>& cursor = *slots_[i];
+  const bool at_lane = cursor && int64_t(t.view->frames[cursor->key]) == int64_t(lanes_.frame0[t.joint]);
+  return at_lane ? cursor->key : kNoStart;
 }
 
 // The lanes are fresh for [fresh.from, fresh.until): each track's next segment begins
 // at its lane's frame1, at or after fresh.until, so every segment begun before then is
 // in the lanes.
 template <class Segment>
-void AheadSteps<Segment>::arm(const FreshFrames& fresh, const std::vector<Cache>& caches) {
+bool AheadSteps<Segment>::arm(const FreshFrames& fresh, const std::vector<Cache>& caches) {
   for (size_t i = 0; i < tracks_.size(); ++i) {
-    next_key_[i] = caches[tracks_[i].joint].segment.key + 1;
+    const uint32_t key = lane_key(i, caches);
+    if (key == kNoStart) return false;
+    next_key_[i] = key + 1;
     next_frame_[i] = segment_start(tracks_[i], next_key_[i]);
   }
   horizon_ = uint32_t(fresh.until) - 1;
   next_ = count_ = 0;
   refill_frames_ = 1;  // (a seek followed by a few forward frames decodes little it does not play)
   armed_ = true;
+  return true;
 }
 
 // Queues, frame after frame, every segment begun in the next refill_frames_ frames from
@@ -141,7 +169,28 @@ void AheadSteps<Segment>::refill(KeyBatch<Segment>& batch, const simd::KernelTab
   count_ = p;
   horizon_ = end - 1;
   refill_frames_ = std::min(2 * refill_frames_, horizon_frames_);
-  batch.decode_run(kernels, batch_tracks, keys, p, queue_);  // (throws if a key cannot be read)
+  if (chains_) return decode_chained(kernels);  // (throws if a key cannot be read)
+  batch.decode_run(kernels, batch_tracks, keys, p, queue_);
+}
+
+// The queue's segments, each track's cursor stepped through its own (a track's keys
+// follow each other in the queue), all of them in the lanes together.
+template <class Segment>
+void AheadSteps<Segment>::decode_chained(const simd::KernelTable& kernels) {
+  const uint32_t* const joints = joints_.data();
+  uint32_t* const first = run_first_.data();  // per track: its positions' count, then where the next goes
+  std::fill(run_first_.begin(), run_first_.end(), 0u);
+  for (uint32_t p = 0; p < count_; ++p) ++first[track_of_joint_[joints[p]]];
+  runs_.clear();
+  uint32_t at = 0;
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const uint32_t count = first[i];
+    first[i] = at;
+    if (count > 0) runs_.push_back({tracks_[i].view, slots_[i], run_positions_.data() + at, count});
+    at += count;
+  }
+  for (uint32_t p = 0; p < count_; ++p) run_positions_[first[track_of_joint_[joints[p]]]++] = p;
+  if constexpr (std::is_same_v<Segment, RotationSegment>) chains_->decode_run(kernels, runs_, queue_);
 }
 
 // Copies the queued segments begun up to `frame` into their lanes and frame0, stream
@@ -174,23 +223,26 @@ void AheadSteps<Segment>::write_back(std::vector<Cache>& caches) {
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const Track& t = tracks_[i];
     const uint32_t key = stepped[i], frame0 = t.view->frames[key], frame1 = t.view->frames[key + 1];
+    lanes_.frame1[t.joint] = stream_frame(frame1);
+    if (chains_) continue;  // (a chained track's cursor, not its cache, is searched from: it stays ahead)
     Segment& cached = caches[t.joint].segment;  // (all a later search reads of it, as KeyBatch::flush writes)
     cached.key = key;
     cached.frame0 = frame0;
     cached.frame1 = frame1;
-    lanes_.frame1[t.joint] = stream_frame(frame1);
   }
 }
 
 template <class Segment>
 bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
-                               const simd::KernelTable& kernels, int32_t frame) {
-  if (!usable_ || !(fresh.from < fresh.until) || (!armed_ && !forward_before_)) return false;
+                               const simd::KernelTable& kernels, int32_t frame, bool may_arm) {
+  if (!usable_ || !(fresh.from < fresh.until) || (!armed_ && !(may_arm && forward_before_))) return false;
   // (The frames since the channel's latest segment start, fresh.from: at 60 Hz, 1 of a
-  // 24 Hz clip, 2 of a 120 Hz one; more after a pause, which only costs a refresh.)
-  if (segments_per_frame_ * double(frame - fresh.from) > kMostSegmentsAStep) return false;
+  // 24 Hz clip, 2 of a 120 Hz one; more after a pause, which only costs a refresh, but
+  // for velocity_chained one that leaves the queue is costlier: its cursors stand ahead.)
+  const bool large = segments_per_frame_ * double(frame - fresh.from) > kMostSegmentsAStep;
+  if (large && !(armed_ && chains_)) return false;
   if (capacity_ == 0) allocate();
-  if (!armed_) arm(fresh, caches);
+  if (!armed_ && !arm(fresh, caches)) return false;
   int32_t from = fresh.from;
   try {
     const auto step_through = [&](auto streams) {

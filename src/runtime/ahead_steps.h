@@ -1,6 +1,7 @@
 // Internal: playing forward, a decoding Context's lanes stepped from segments decoded
 // ahead of time, for the codecs whose keys a KeyBatch decodes (keyframe, velocity,
-// expmap, and their translations and scales).
+// expmap, and their translations and scales) and for velocity_chained rotations, whose
+// chain steps a ChainCrossingBatch takes (runtime/chain_crossings.h).
 //
 // Decoded when it comes, each key crossing costs a pass over the channel's lanes to
 // find it (find_stale, then frame_window), a key search, and a batch of the few lanes
@@ -28,9 +29,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <type_traits>
 #include <vector>
 
+#include "runtime/chain_crossings.h"
 #include "runtime/context_state.h"
 #include "runtime/key_batch.h"
 #include "runtime/segment_fetch.h"
@@ -46,26 +49,33 @@ class AheadSteps {
   using Cache = std::conditional_t<std::is_same_v<Segment, RotationSegment>, RotationCache, VectorCache>;
 
   // A channel of `views` (one per joint: they must outlive this) whose caches are
-  // `caches` (their batch numbers are read here) and whose lanes are `lanes` (their
-  // memory must outlive this), in a clip of `num_samples` frames and `codec`.
+  // `caches` (their batch numbers and cursor slots are read here) and whose lanes are
+  // `lanes` (their memory must outlive this), in a clip of `num_samples` frames and
+  // `codec`; `chains` steps the rotations of a velocity_chained clip (null for the
+  // other channels: a chained translation or scale is not decoded ahead).
   AheadSteps(const std::vector<codec::TrackView>& views, const std::vector<Cache>& caches, const Store& lanes,
-             Codec codec, uint32_t num_samples);
+             Codec codec, uint32_t num_samples, ChainCrossingBatch* chains = nullptr);
 
   // Playing forward onto or just past the end of the channel's window of fresh frames
   // (`fresh`, as the lanes hold them), to `frame`: copies every queued segment begun up
   // to `frame` into its lane, decoding the next frames' segments when the queue runs
-  // out, and sets `fresh` from the queue. False if the channel has an animated track no
-  // KeyBatch decodes, at the first forward step after any other refresh (see disarm()),
-  // for a step that begins, by the channel's average, more than a batch and a half of
-  // segments, or if a key cannot be read (vela::Error, which a validated clip's keys
-  // never raise; each forward step tries again). The caller then disarm()s, writing back
-  // what a search reads, and refreshes the lanes (reporting an unreadable key only when
-  // playback reaches it).
+  // out, and sets `fresh` from the queue. Not stepping from the queue yet, it starts
+  // only if `may_arm`, at the second forward step in a row (see disarm()), and if every
+  // chained track's cursor is at the key its lane holds (not so after the queue was left
+  // until that track's next refresh: its cursor stood ahead). False if it does not step:
+  // if the channel has an animated track no KeyBatch or chain decodes, for a step that
+  // begins, by the channel's average, more than a batch and a half of segments (unless
+  // velocity_chained and stepping already: leaving the queue would leave its cursors
+  // ahead, and their next refresh starts them again at an anchor), or if a key cannot be
+  // read (vela::Error, which a validated clip's keys never raise; each forward step tries
+  // again). The caller then disarm()s, writing back what a search reads, and refreshes
+  // the lanes (reporting an unreadable key only when playback reaches it).
   bool step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
-            const simd::KernelTable& kernels, int32_t frame);
+            const simd::KernelTable& kernels, int32_t frame, bool may_arm);
   // Leaves the queue, if stepping from it: writes each stepped lane's frame1 and its
-  // cache's segment, then forgets what is queued (the lanes are then refreshed another
-  // way, a forward step if `forward`). The queue is armed only at the second forward step
+  // cache's segment (not a chained track's: its cursor is searched from), then forgets
+  // what is queued (the lanes are then refreshed another way, a forward step if
+  // `forward`). The queue is armed only at the second forward step
   // in a row: a seek that lands a few frames past the window (random access, ~1 call in
   // 56 on 13_07) decodes nothing ahead.
   void disarm(std::vector<Cache>& caches, bool forward) {
@@ -88,8 +98,11 @@ class AheadSteps {
   };
   static constexpr size_t kMaxStreams = 12;  // copied by a step: velocity rotations' (a b c rate)
   void allocate();
-  void arm(const FreshFrames& fresh, const std::vector<Cache>& caches);
+  bool arm(const FreshFrames& fresh, const std::vector<Cache>& caches);
+  // The key track i's lane holds, or kNoStart if a chained track's cursor is not there.
+  uint32_t lane_key(size_t i, const std::vector<Cache>& caches) const;
   void refill(KeyBatch<Segment>& batch, const simd::KernelTable& kernels);
+  void decode_chained(const simd::KernelTable& kernels);  // (refill's, velocity_chained)
   void write_back(std::vector<Cache>& caches);
   static constexpr uint32_t kNoStart = UINT32_MAX;
   // The frame segment `key` of `t` begins at, or kNoStart if it is not one (its last key).
@@ -100,7 +113,13 @@ class AheadSteps {
   void apply_through(int32_t frame, int32_t& from);
 
   std::vector<Track> tracks_;      // the channel's animated tracks
-  bool usable_ = true;             // every animated track batched
+  bool usable_ = true;             // every animated track batched, or chained
+  // velocity_chained: the tracks' cursor slots, and what a refill hands chains_ (each
+  // track's run, and their positions in the queue, track after track).
+  ChainCrossingBatch* chains_ = nullptr;
+  std::vector<std::optional<codec::RotationChainCursor>*> slots_;
+  std::vector<ChainCrossingBatch::Run> runs_;
+  std::vector<uint32_t> run_positions_, run_first_;
   uint32_t last_start_ = 0;        // the last frame a segment can begin at (num_samples − 2)
   uint32_t end_frame_ = 0;         // where every animated track's last segment ends (num_samples − 1)
   uint32_t horizon_frames_ = 1;    // frames decoded by one refill, at most

@@ -1,25 +1,72 @@
 #include "runtime/chain_crossings.h"
 
 #include <algorithm>
+#include <array>
 
 #include "codec/chain_math.h"
 #include "codec/grid_blocks.h"
+#include "runtime/lane_writers.h"
 
 namespace vela::runtime {
 
 namespace {
 
-// Lane l's segment, as the scalar write_chained_rotation would write it.
+// One per thread, hot in cache whichever Context runs, and zero at first: the lanes
+// the kernel computes past `count` (whole double vectors) hold what an earlier step
+// left or zeros, finite either way, as the kernel needs.
+thread_local simd::ChainCrossings chain_lanes{};
+
+// Lane l's segment constants and frame0, as the scalar write_chained_constants would
+// write them, into lane j of `out`.
+void write_constants(const simd::ChainCrossings& lanes, size_t l, const codec::TrackView& view, uint32_t key,
+                     size_t j, RotationStore& out) {
+  for (int i = 0; i < 4; ++i) {
+    out.a[i][j] = lanes.a[i][l];
+    out.b[i][j] = lanes.b[i][l];
+  }
+  for (int i = 0; i < 3; ++i) out.c[i][j] = lanes.c[i][l];
+  out.rate[j] = lanes.rate[l];
+  out.frame0[j] = stream_frame(view.frames[key]);
+}
+
+// The same with its frame1 (write_chained_rotation).
 void write_segment(const simd::ChainCrossings& lanes, size_t l, const codec::TrackView& view, uint32_t key,
                    size_t joint, RotationStore& out) {
-  for (int i = 0; i < 4; ++i) {
-    out.a[i][joint] = lanes.a[i][l];
-    out.b[i][joint] = lanes.b[i][l];
-  }
-  for (int i = 0; i < 3; ++i) out.c[i][joint] = lanes.c[i][l];
-  out.rate[joint] = lanes.rate[l];
-  out.frame0[joint] = stream_frame(view.frames[key]);
+  write_constants(lanes, l, view, key, joint, out);
   out.frame1[joint] = stream_frame(view.frames[key + 1]);
+}
+
+// Lane l takes cursor c's pose and velocity.
+void load_cursor(simd::ChainCrossings& lanes, size_t l, const codec::RotationChainCursor& c) {
+  for (int i = 0; i < 4; ++i) lanes.pose[i][l] = c.pose[i];
+  for (int i = 0; i < 3; ++i) lanes.left[i][l] = c.vector[i];
+}
+
+// Lane l's pose into cursor c.
+void keep_lane_pose(const simd::ChainCrossings& lanes, size_t l, codec::RotationChainCursor& c) {
+  c.pose = Quatd(lanes.pose[0][l], lanes.pose[1][l], lanes.pose[2][l], lanes.pose[3][l]);
+}
+
+// Moves lane `from`'s pose and velocity to lane `to`.
+void move_lane(simd::ChainCrossings& lanes, size_t from, size_t to) {
+  for (int i = 0; i < 4; ++i) lanes.pose[i][to] = lanes.pose[i][from];
+  for (int i = 0; i < 3; ++i) lanes.left[i][to] = lanes.left[i][from];
+}
+
+// Whether cursor c's next key is an anchor of its track (where walk_to starts again).
+bool anchor_next(const codec::TrackView& view, const codec::RotationChainCursor& c) {
+  return c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == c.key + 1;
+}
+
+// While a run's next key is an anchor, starts its cursor there and writes that segment
+// from it. Whether a segment is left for the lanes to step into.
+bool enter_anchors(const ChainCrossingBatch::Run& run, uint32_t& done, RotationStore& out) {
+  while (done < run.count) {
+    if (!anchor_next(*run.view, **run.slot)) return true;
+    codec::start_at_anchor(*run.view, (*run.slot)->next_anchor, *run.slot);
+    write_chained_constants(out, run.positions[done++], *run.view, **run.slot);
+  }
+  return false;
 }
 
 }  // namespace
@@ -45,9 +92,7 @@ void ChainCrossingBatch::restart(const codec::TrackView& view,
 
 void ChainCrossingBatch::load(simd::ChainCrossings& lanes, size_t l, const Pending& track) {
   lane_[l] = track;
-  const codec::RotationChainCursor& c = **track.slot;
-  for (int i = 0; i < 4; ++i) lanes.pose[i][l] = c.pose[i];
-  for (int i = 0; i < 3; ++i) lanes.left[i][l] = c.vector[i];
+  load_cursor(lanes, l, **track.slot);
   lanes.frames[l] = 1.0;  // (until its last step: only that step's constants are written)
 }
 
@@ -62,8 +107,7 @@ void ChainCrossingBatch::read_velocity(simd::ChainCrossings& lanes, size_t l) {
 }
 
 void ChainCrossingBatch::keep_pose(const simd::ChainCrossings& lanes, size_t l) {
-  codec::RotationChainCursor& c = **lane_[l].slot;
-  c.pose = Quatd(lanes.pose[0][l], lanes.pose[1][l], lanes.pose[2][l], lanes.pose[3][l]);
+  keep_lane_pose(lanes, l, **lane_[l].slot);
 }
 
 size_t ChainCrossingBatch::finish_round(simd::ChainCrossings& lanes, size_t busy, RotationStore& out,
@@ -89,8 +133,7 @@ size_t ChainCrossingBatch::pack(simd::ChainCrossings& lanes, size_t busy) {
   for (size_t l = 0; l < busy; ++l) {
     if (!lane_[l].slot) continue;
     if (l != kept) {
-      for (int i = 0; i < 4; ++i) lanes.pose[i][kept] = lanes.pose[i][l];
-      for (int i = 0; i < 3; ++i) lanes.left[i][kept] = lanes.left[i][l];
+      move_lane(lanes, l, kept);
       lane_[kept] = lane_[l];
       lane_[l].slot = nullptr;
     }
@@ -100,10 +143,7 @@ size_t ChainCrossingBatch::pack(simd::ChainCrossings& lanes, size_t busy) {
 }
 
 void ChainCrossingBatch::flush(const simd::KernelTable& kernels, RotationStore& out) {
-  // One per thread, hot in cache whichever Context runs, and zero at first: the
-  // lanes the kernel computes past `count` (whole double vectors) hold what an
-  // earlier step left or zeros, finite either way, as the kernel needs.
-  static thread_local simd::ChainCrossings lanes{};
+  simd::ChainCrossings& lanes = chain_lanes;
   size_t next = 0, busy = 0;
   while (busy < kLanes && next < pending_.size()) load(lanes, busy++, pending_[next++]);
   // Each round steps every busy lane's track once; a lane whose track is done takes
@@ -142,6 +182,71 @@ void ChainCrossingBatch::abandon_after(simd::ChainCrossings& lanes, size_t faile
     }
   }
   abandon();
+}
+
+void ChainCrossingBatch::decode_run(const simd::KernelTable& kernels, std::span<const Run> runs,
+                                    RotationStore& out) {
+  try {
+    step_runs(kernels, runs, out);
+  } catch (...) {
+    // (Some cursors have read a key whose pose is still in a lane: none may be resumed.)
+    for (const Run& run : runs) run.slot->reset();
+    throw;
+  }
+}
+
+void ChainCrossingBatch::step_runs(const simd::KernelTable& kernels, std::span<const Run> runs,
+                                   RotationStore& out) {
+  simd::ChainCrossings& lanes = chain_lanes;
+  std::array<RunLane, kLanes> in{};
+  size_t next = 0, busy = 0;
+  // Lane l takes the next run with a segment left to step into (its anchors' written).
+  const auto take = [&](size_t l) {
+    while (next < runs.size()) {
+      RunLane lane{&runs[next++], 0};
+      if (!enter_anchors(*lane.run, lane.done, out)) continue;
+      in[l] = lane;
+      load_cursor(lanes, l, **lane.run->slot);
+      return true;
+    }
+    return false;
+  };
+  while (busy < kLanes && take(busy)) ++busy;
+  lanes.constants = true;  // (every step enters a segment that is written)
+  while (busy > 0) {
+    for (size_t l = 0; l < busy; ++l) {
+      const Run& run = *in[l].run;
+      codec::RotationChainCursor& c = **run.slot;
+      codec::read_next_velocity(c);
+      for (int i = 0; i < 3; ++i) lanes.entered[i][l] = c.vector[i];
+      lanes.frames[l] = codec::segment_frames(run.view->frames[c.key], run.view->frames[c.key + 1]);
+    }
+    lanes.count = busy;
+    kernels.cross_chained_keys(lanes);
+    // Each lane's segment written; a lane whose run ends or reaches an anchor hands its
+    // pose back to the cursor, goes on from the anchor or takes the next run, or is
+    // packed away.
+    size_t kept = 0;
+    for (size_t l = 0; l < busy; ++l) {
+      RunLane& lane = in[l];
+      const Run& run = *lane.run;
+      codec::RotationChainCursor& c = **run.slot;
+      write_constants(lanes, l, *run.view, c.key, run.positions[lane.done++], out);
+      if (lane.done == run.count || anchor_next(*run.view, c)) {
+        keep_lane_pose(lanes, l, c);
+        if (enter_anchors(run, lane.done, out))
+          load_cursor(lanes, l, **run.slot);
+        else if (!take(l))
+          continue;
+      }
+      if (l != kept) {
+        move_lane(lanes, l, kept);
+        in[kept] = in[l];
+      }
+      ++kept;
+    }
+    busy = kept;
+  }
 }
 
 }  // namespace vela::runtime

@@ -16,6 +16,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <vector>
 
 #include "codec/chain_cursors.h"
@@ -43,6 +44,22 @@ class ChainCrossingBatch {
   // steps begun are finished, its cursor dropped, the rest abandoned (their cursors
   // stand at a key they hold, their lanes stay stale) and vela::Error thrown.
   void flush(const simd::KernelTable& kernels, RotationStore& out);
+  // One track's segments decoded ahead (runtime/ahead_steps.h): its cursor stands at
+  // the key its lane holds, and the `count` keys after it go to lanes positions[0 ..
+  // count) of the queue, in order.
+  struct Run {
+    const codec::TrackView* view;
+    std::optional<codec::RotationChainCursor>* slot;
+    const uint32_t* positions;
+    uint32_t count;
+  };
+  // Moves each run's cursor on through its keys, the tracks in lanes together as in
+  // flush() (a lane keeps its track until its run ends), and writes each segment
+  // entered into `out` at its position: constants and frame0, not frame1. At an anchor
+  // the cursor starts there and its segment is written from it, as a refresh does.
+  // Throws vela::Error if a key cannot be read: every run's cursor is dropped then
+  // (a refresh starts them again at an anchor).
+  void decode_run(const simd::KernelTable& kernels, std::span<const Run> runs, RotationStore& out);
   // Forgets what is queued (after an error elsewhere: every cursor holds its key).
   void abandon() {
     pending_.clear();
@@ -85,6 +102,13 @@ class ChainCrossingBatch {
   // dropped, the queue and the lanes are emptied.
   void abandon_after(simd::ChainCrossings& lanes, size_t failed, size_t busy,
                      const simd::KernelTable& kernels, RotationStore& out);
+
+  // decode_run()'s lanes: a lane's run and how many of its segments are written.
+  struct RunLane {
+    const Run* run;
+    uint32_t done;
+  };
+  void step_runs(const simd::KernelTable& kernels, std::span<const Run> runs, RotationStore& out);
 
   std::vector<Pending> pending_;
   // Each lane's track and its steps left; null slots from the first idle lane on

@@ -276,8 +276,8 @@ void keep_decoders(Context::State& s, TrackViews views, const SeekIndex* seek_in
   if (seek_index)
     for (size_t j = 0; j < s.joints; ++j) s.rotation_caches[j].snapshots = &seek_index->tracks().joints[j];
   const Codec codec = s.clip->codec;
-  s.rotation_ahead = std::make_unique<AheadSteps<RotationSegment>>(s.views.rotation, s.rotation_caches,
-                                                                   s.rotation, codec, s.num_samples);
+  s.rotation_ahead = std::make_unique<AheadSteps<RotationSegment>>(
+      s.views.rotation, s.rotation_caches, s.rotation, codec, s.num_samples, s.crossings.get());
   s.translation_ahead = std::make_unique<AheadSteps<VectorSegment>>(s.views.translation, s.translation_caches,
                                                                     s.translation, codec, s.num_samples);
   s.scale_ahead = std::make_unique<AheadSteps<VectorSegment>>(s.views.scale, s.scale_caches, s.scale, codec,
@@ -378,16 +378,18 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
   // Fresh, or stepped forward from the segments decoded ahead; else (disarming them) refreshed.
-  // Only a context refreshed twice in a row on this thread decodes ahead: in a crowd
-  // (decoding contexts sampled in turn; table contexts do not count) a queue is out of the
-  // cache by its next step, and its reads cost more than they spare (1000 instances,
-  // bench_crowd.cpp: 22–38 % slower).
+  // Only a context refreshed twice in a row on this thread starts decoding ahead: in a
+  // crowd (decoding contexts sampled in turn; table contexts do not count) a queue is out
+  // of the cache by its next step, and its reads cost more than they spare (1000
+  // instances, bench_crowd.cpp: 22–38 % slower). One stepping already goes on when
+  // another was sampled in between: leaving the queue would leave velocity_chained's
+  // cursors ahead of its lanes.
   static thread_local const State* last_refreshed = nullptr;
   const bool hot = std::exchange(last_refreshed, this) == this;
   const auto fresh_or_stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {
     if (fresh.contains(frame)) return true;
-    const bool forward = hot && stepping_forward(fresh, lookup_frame);
-    if (forward && ahead.step(fresh, caches, batch, *kernels, frame)) return true;
+    const bool forward = stepping_forward(fresh, lookup_frame);
+    if (forward && ahead.step(fresh, caches, batch, *kernels, frame, hot)) return true;
     ahead.disarm(caches, forward);
     return false;
   };
