@@ -77,16 +77,25 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
 // (Once, at the first step decoded ahead: a context that only seeks keeps no queue.)
 template <class Segment>
 void AheadSteps<Segment>::allocate() {
-  size_t capacity = 0;
-  for (const Track& t : tracks_) capacity += most_begun_within(t.view->frames, horizon_frames_);
+  size_t capacity = 0, run_room = 0;
+  std::vector<uint32_t> run_base(chains_ ? tracks_.size() : 0), run_count(run_base.size());
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const size_t most = most_begun_within(tracks_[i].view->frames, horizon_frames_);
+    capacity += most;
+    if (chains_) run_base[i] = uint32_t(run_room);
+    run_room += most + 1;  // (the most it begins in one refill, and the scan's write one on)
+  }
+  std::vector<uint32_t> run_entries(chains_ ? run_room : 0), order(chains_ ? capacity : 0);
   capacity = (capacity + simd::kKeyLanes - 1) / simd::kKeyLanes * simd::kKeyLanes;  // (decode_run's room)
-  // The streams decode_run writes (the others stay null): those a step copies, and frame0.
-  const size_t stream_bytes = capacity * sizeof(float), bytes = stream_bytes * (streams_ + 1);
+  // The streams decode_run writes (the others stay null): those a step copies, and
+  // frame0; and room past the capacity for what the refill's scan writes one entry on
+  // and a chain run's last round writes as a whole vector.
+  const size_t room = capacity + simd::ChainCrossings::kLanes;
+  const size_t stream_bytes = room * sizeof(float), bytes = stream_bytes * (streams_ + 1);
   AlignedBytes pool = allocate_aligned(bytes);
   std::memset(pool.get(), 0, bytes);
-  std::vector<uint32_t> joints(capacity), batch_tracks(capacity), keys(capacity);
+  std::vector<uint32_t> joints(room), batch_tracks(room), keys(room);
   std::vector<uint32_t> next_key(tracks_.size()), next_frame(tracks_.size());
-  std::vector<uint32_t> run_positions(chains_ ? capacity : 0), run_first(chains_ ? tracks_.size() : 0);
   runs_.reserve(chains_ ? tracks_.size() : 0);
   Store queue{};
   const auto pointers = lane_stream_slots(queue);
@@ -105,8 +114,11 @@ void AheadSteps<Segment>::allocate() {
   keys_ = std::move(keys);
   next_key_ = std::move(next_key);
   next_frame_ = std::move(next_frame);
-  run_positions_ = std::move(run_positions);
-  run_first_ = std::move(run_first);
+  run_entries_ = std::move(run_entries);
+  run_base_ = std::move(run_base);
+  run_count_ = std::move(run_count);
+  order_ = std::move(order);
+  pool_bytes_ = bytes;
   capacity_ = capacity;
 }
 
@@ -142,7 +154,9 @@ bool AheadSteps<Segment>::arm(const FreshFrames& fresh, const std::vector<Cache>
 
 // Queues, frame after frame, every segment begun in the next refill_frames_ frames from
 // the first that begins one, and decodes them. (Each frame checks every track's next
-// segment, a load and a compare: at most kMaxHorizonFrames such checks a track a refill.)
+// segment: at most kMaxHorizonFrames such checks a track a refill, each writing its
+// entry whether the track begins a segment there or not, so that none waits on a
+// branch.)
 template <class Segment>
 void AheadSteps<Segment>::refill(KeyBatch<Segment>& batch, const simd::KernelTable& kernels) {
   // (Locals: the stores below could otherwise alias, and reload, every one of them.)
@@ -150,20 +164,28 @@ void AheadSteps<Segment>::refill(KeyBatch<Segment>& batch, const simd::KernelTab
   uint32_t* const next_frame = next_frame_.data();
   uint32_t *const joints = joints_.data(), *const batch_tracks = batch_tracks_.data(),
                   *const keys = keys_.data();
+  int32_t* const frame0 = queue_.frame0;  // (decode_run writes it again for a KeyBatch)
   const Track* const tracks = tracks_.data();
   const uint32_t count = uint32_t(tracks_.size());
   next_ = count_ = 0;
   const uint32_t base = *std::min_element(next_frame, next_frame + count);  // (no frame before it begins one)
   if (base == kNoStart) return void(horizon_ = last_start_);  // (every track in its last segment)
   const uint32_t end = base + refill_frames_;                 // frames [base, end)
+  // A chain run's entries, each track's in its own room.
+  uint32_t *const run_entries = run_entries_.data(), *const run_base = run_base_.data(),
+                  *const run_count = run_count_.data();
+  if (chains_) std::fill(run_count_.begin(), run_count_.end(), 0u);
   uint32_t p = 0;
   for (uint32_t f = base; f < end; ++f) {
     for (uint32_t i = 0; i < count; ++i) {
       if (next_frame[i] != f) continue;
+      frame0[p] = int32_t(f);
       joints[p] = tracks[i].joint;
       batch_tracks[p] = tracks[i].batch_track;
-      keys[p++] = next_key[i];
+      keys[p] = next_key[i];
+      if (chains_) run_entries[run_base[i] + run_count[i]++] = p;
       next_frame[i] = segment_start(tracks[i], ++next_key[i]);
+      ++p;
     }
   }
   count_ = p;
@@ -174,40 +196,34 @@ void AheadSteps<Segment>::refill(KeyBatch<Segment>& batch, const simd::KernelTab
 }
 
 // The queue's segments, each track's cursor stepped through its own (a track's keys
-// follow each other in the queue), all of them in the lanes together.
+// follow each other in the queue), all of them in the lanes together; their values land
+// in round order (order_).
 template <class Segment>
 void AheadSteps<Segment>::decode_chained(const simd::KernelTable& kernels) {
-  const uint32_t* const joints = joints_.data();
-  uint32_t* const first = run_first_.data();  // per track: its positions' count, then where the next goes
-  std::fill(run_first_.begin(), run_first_.end(), 0u);
-  for (uint32_t p = 0; p < count_; ++p) ++first[track_of_joint_[joints[p]]];
   runs_.clear();
-  uint32_t at = 0;
-  for (size_t i = 0; i < tracks_.size(); ++i) {
-    const uint32_t count = first[i];
-    first[i] = at;
-    if (count > 0) runs_.push_back({tracks_[i].view, slots_[i], run_positions_.data() + at, count});
-    at += count;
-  }
-  for (uint32_t p = 0; p < count_; ++p) run_positions_[first[track_of_joint_[joints[p]]]++] = p;
-  if constexpr (std::is_same_v<Segment, RotationSegment>) chains_->decode_run(kernels, runs_, queue_);
+  for (size_t i = 0; i < tracks_.size(); ++i)
+    if (run_count_[i] > 0)
+      runs_.push_back({tracks_[i].view, slots_[i], run_entries_.data() + run_base_[i], run_count_[i]});
+  if constexpr (std::is_same_v<Segment, RotationSegment>)
+    chains_->decode_run(kernels, runs_, queue_, order_.data());
 }
 
-// Copies the queued segments begun up to `frame` into their lanes and frame0, stream
-// after stream; `from` becomes the frame the last of them begins at.
+// Copies the queued segments begun up to `frame` into their lanes and frame0, one
+// after the other (entry p's values at order_[p] if kOrdered, else at p); `from` becomes
+// the frame the last of them begins at.
 template <class Segment>
-template <size_t kStreams>
+template <size_t kStreams, bool kOrdered>
 void AheadSteps<Segment>::apply_through(int32_t frame, int32_t& from) {
   const int32_t* const frame0 = queue_.frame0;
   uint32_t last = next_;
   while (last < count_ && frame0[last] <= frame) ++last;
   if (last == next_) return;
-  const uint32_t* const joints = joints_.data();
-  const auto copy = [&](auto* to, const auto* source) {
-    for (uint32_t p = next_; p < last; ++p) to[joints[p]] = source[p];
-  };
-  for (size_t k = 0; k < kStreams; ++k) copy(to_[k], from_[k]);
-  copy(lanes_.frame0, frame0);
+  const uint32_t *const joints = joints_.data(), *const order = order_.data();
+  for (uint32_t p = next_; p < last; ++p) {
+    const uint32_t j = joints[p], at = kOrdered ? order[p] : p;
+    for (size_t k = 0; k < kStreams; ++k) to_[k][j] = from_[k][at];
+    lanes_.frame0[j] = frame0[p];
+  }
   from = frame0[last - 1];
   next_ = last;
 }
@@ -245,17 +261,20 @@ bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, K
   if (!armed_ && !arm(fresh, caches)) return false;
   int32_t from = fresh.from;
   try {
-    const auto step_through = [&](auto streams) {
+    const auto step_through = [&](auto streams, auto ordered) {
       for (;;) {
-        apply_through<streams>(frame, from);
+        apply_through<streams, ordered>(frame, from);
         if (next_ < count_ || horizon_ >= last_start_) return;
         refill(batch, kernels);
       }
     };
+    const auto in_order = [&](auto streams) { step_through(streams, std::false_type{}); };
     if constexpr (std::is_same_v<Segment, VectorSegment>)  // (value and velocity: 6 streams)
-      step_through(std::integral_constant<size_t, 6>{});
+      in_order(std::integral_constant<size_t, 6>{});
+    else if (chains_)  // (the velocity codec's 12 streams, in round order)
+      step_through(std::integral_constant<size_t, 12>{}, std::true_type{});
     else  // (KeyBatch::written_streams: velocity 12, keyframe 9, expmap 6)
-      with_constant_width<12, 9, 6>(streams_, step_through);
+      with_constant_width<12, 9, 6>(streams_, in_order);
   } catch (const Error&) {  // (a key the refill could not read: its segments stay uncopied)
     disarm(caches, false);
     return false;  // (the caller's refresh reports the key if and when playback reaches it)

@@ -88,7 +88,9 @@ class AheadSteps {
   uint64_t steps() const { return steps_; }  // calls of step() that stepped (for tests)
   bool armed() const { return armed_; }      // stepping from the queue (frame1 left behind)
   // Memory held by the queue: none until the first step decoded ahead.
-  size_t bytes() const { return capacity_ * sizeof(float) * (streams_ + 1 + 3); }
+  size_t bytes() const {
+    return pool_bytes_ + (joints_.size() * 3 + run_entries_.size() + order_.size()) * sizeof(uint32_t);
+  }
 
  private:
   struct Track {
@@ -109,17 +111,19 @@ class AheadSteps {
   static uint32_t segment_start(const Track& t, uint32_t key) {
     return size_t(key) + 1 < t.view->frames.size() ? t.view->frames[key] : kNoStart;
   }
-  template <size_t kStreams>
+  template <size_t kStreams, bool kOrdered>
   void apply_through(int32_t frame, int32_t& from);
 
   std::vector<Track> tracks_;      // the channel's animated tracks
   bool usable_ = true;             // every animated track batched, or chained
-  // velocity_chained: the tracks' cursor slots, and what a refill hands chains_ (each
-  // track's run, and their positions in the queue, track after track).
+  // velocity_chained: the tracks' cursor slots, what a refill hands chains_ (each
+  // track's run: its entries in the queue, in its room of run_entries_ from
+  // run_base_[i], run_count_[i] of them), and where the values of each entry landed
+  // (ChainCrossingBatch::decode_run).
   ChainCrossingBatch* chains_ = nullptr;
   std::vector<std::optional<codec::RotationChainCursor>*> slots_;
   std::vector<ChainCrossingBatch::Run> runs_;
-  std::vector<uint32_t> run_positions_, run_first_;
+  std::vector<uint32_t> run_entries_, run_base_, run_count_, order_;
   uint32_t last_start_ = 0;        // the last frame a segment can begin at (num_samples − 2)
   uint32_t end_frame_ = 0;         // where every animated track's last segment ends (num_samples − 1)
   uint32_t horizon_frames_ = 1;    // frames decoded by one refill, at most
@@ -134,6 +138,7 @@ class AheadSteps {
   // p of queue_ (its values and frame0; only the streams a step copies), its joint, its
   // track's number in the batch, and its key.
   AlignedBytes pool_;
+  size_t pool_bytes_ = 0;
   size_t capacity_ = 0;
   Store queue_{};
   std::vector<uint32_t> joints_, batch_tracks_, keys_;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 
 #include "codec/chain_math.h"
 #include "codec/grid_blocks.h"
@@ -16,24 +17,30 @@ namespace {
 // left or zeros, finite either way, as the kernel needs.
 thread_local simd::ChainCrossings chain_lanes{};
 
-// Lane l's segment constants and frame0, as the scalar write_chained_constants would
-// write them, into lane j of `out`.
-void write_constants(const simd::ChainCrossings& lanes, size_t l, const codec::TrackView& view, uint32_t key,
-                     size_t j, RotationStore& out) {
-  for (int i = 0; i < 4; ++i) {
-    out.a[i][j] = lanes.a[i][l];
-    out.b[i][j] = lanes.b[i][l];
-  }
-  for (int i = 0; i < 3; ++i) out.c[i][j] = lanes.c[i][l];
-  out.rate[j] = lanes.rate[l];
-  out.frame0[j] = stream_frame(view.frames[key]);
-}
-
-// The same with its frame1 (write_chained_rotation).
+// Lane l's segment, as the scalar write_chained_rotation would write it.
 void write_segment(const simd::ChainCrossings& lanes, size_t l, const codec::TrackView& view, uint32_t key,
                    size_t joint, RotationStore& out) {
-  write_constants(lanes, l, view, key, joint, out);
+  for (int i = 0; i < 4; ++i) {
+    out.a[i][joint] = lanes.a[i][l];
+    out.b[i][joint] = lanes.b[i][l];
+  }
+  for (int i = 0; i < 3; ++i) out.c[i][joint] = lanes.c[i][l];
+  out.rate[joint] = lanes.rate[l];
+  out.frame0[joint] = stream_frame(view.frames[key]);
   out.frame1[joint] = stream_frame(view.frames[key + 1]);
+}
+
+// Every lane's values into lanes [at, at + kLanes) of `out`, as whole vectors.
+void write_round(const simd::ChainCrossings& lanes, size_t at, RotationStore& out) {
+  const auto copy = [&](float* to, const float* from) {
+    std::memcpy(to + at, from, simd::ChainCrossings::kLanes * sizeof(float));
+  };
+  for (int i = 0; i < 4; ++i) {
+    copy(out.a[i], lanes.a[i]);
+    copy(out.b[i], lanes.b[i]);
+  }
+  for (int i = 0; i < 3; ++i) copy(out.c[i], lanes.c[i]);
+  copy(out.rate, lanes.rate);
 }
 
 // Lane l takes cursor c's pose and velocity.
@@ -58,13 +65,16 @@ bool anchor_next(const codec::TrackView& view, const codec::RotationChainCursor&
   return c.next_anchor < view.anchors.size() && view.anchors[c.next_anchor] == c.key + 1;
 }
 
-// While a run's next key is an anchor, starts its cursor there and writes that segment
-// from it. Whether a segment is left for the lanes to step into.
-bool enter_anchors(const ChainCrossingBatch::Run& run, uint32_t& done, RotationStore& out) {
+// While a run's next key is an anchor, starts its cursor there and writes that segment's
+// values from it, at `at` (then the next position). Whether a segment is left for the
+// lanes to step into.
+bool enter_anchors(const ChainCrossingBatch::Run& run, uint32_t& done, RotationStore& out, uint32_t* order,
+                   uint32_t& at) {
   while (done < run.count) {
     if (!anchor_next(*run.view, **run.slot)) return true;
     codec::start_at_anchor(*run.view, (*run.slot)->next_anchor, *run.slot);
-    write_chained_constants(out, run.positions[done++], *run.view, **run.slot);
+    write_chained_values(out, at, *run.view, **run.slot);
+    order[run.entries[done++]] = at++;
   }
   return false;
 }
@@ -185,9 +195,9 @@ void ChainCrossingBatch::abandon_after(simd::ChainCrossings& lanes, size_t faile
 }
 
 void ChainCrossingBatch::decode_run(const simd::KernelTable& kernels, std::span<const Run> runs,
-                                    RotationStore& out) {
+                                    RotationStore& out, uint32_t* order) {
   try {
-    step_runs(kernels, runs, out);
+    step_runs(kernels, runs, out, order);
   } catch (...) {
     // (Some cursors have read a key whose pose is still in a lane: none may be resumed.)
     for (const Run& run : runs) run.slot->reset();
@@ -196,15 +206,16 @@ void ChainCrossingBatch::decode_run(const simd::KernelTable& kernels, std::span<
 }
 
 void ChainCrossingBatch::step_runs(const simd::KernelTable& kernels, std::span<const Run> runs,
-                                   RotationStore& out) {
+                                   RotationStore& out, uint32_t* order) {
   simd::ChainCrossings& lanes = chain_lanes;
   std::array<RunLane, kLanes> in{};
   size_t next = 0, busy = 0;
+  uint32_t at = 0;  // where the next values go
   // Lane l takes the next run with a segment left to step into (its anchors' written).
   const auto take = [&](size_t l) {
     while (next < runs.size()) {
       RunLane lane{&runs[next++], 0};
-      if (!enter_anchors(*lane.run, lane.done, out)) continue;
+      if (!enter_anchors(*lane.run, lane.done, out, order, at)) continue;
       in[l] = lane;
       load_cursor(lanes, l, **lane.run->slot);
       return true;
@@ -223,18 +234,21 @@ void ChainCrossingBatch::step_runs(const simd::KernelTable& kernels, std::span<c
     }
     lanes.count = busy;
     kernels.cross_chained_keys(lanes);
-    // Each lane's segment written; a lane whose run ends or reaches an anchor hands its
-    // pose back to the cursor, goes on from the anchor or takes the next run, or is
-    // packed away.
+    // The round's values go to [at, at + busy) (the lanes past them are overwritten by
+    // what follows). A lane whose run ends or reaches an anchor hands its pose back to
+    // the cursor, goes on from the anchor or takes the next run, or is packed away.
+    write_round(lanes, at, out);
+    const uint32_t round = at;
+    at += uint32_t(busy);
     size_t kept = 0;
     for (size_t l = 0; l < busy; ++l) {
       RunLane& lane = in[l];
       const Run& run = *lane.run;
+      order[run.entries[lane.done++]] = round + uint32_t(l);
       codec::RotationChainCursor& c = **run.slot;
-      write_constants(lanes, l, *run.view, c.key, run.positions[lane.done++], out);
       if (lane.done == run.count || anchor_next(*run.view, c)) {
         keep_lane_pose(lanes, l, c);
-        if (enter_anchors(run, lane.done, out))
+        if (enter_anchors(run, lane.done, out, order, at))
           load_cursor(lanes, l, **run.slot);
         else if (!take(l))
           continue;

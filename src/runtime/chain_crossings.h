@@ -45,21 +45,24 @@ class ChainCrossingBatch {
   // stand at a key they hold, their lanes stay stale) and vela::Error thrown.
   void flush(const simd::KernelTable& kernels, RotationStore& out);
   // One track's segments decoded ahead (runtime/ahead_steps.h): its cursor stands at
-  // the key its lane holds, and the `count` keys after it go to lanes positions[0 ..
+  // the key its lane holds, and the `count` keys after it are entries entries[0 ..
   // count) of the queue, in order.
   struct Run {
     const codec::TrackView* view;
     std::optional<codec::RotationChainCursor>* slot;
-    const uint32_t* positions;
+    const uint32_t* entries;
     uint32_t count;
   };
   // Moves each run's cursor on through its keys, the tracks in lanes together as in
-  // flush() (a lane keeps its track until its run ends), and writes each segment
-  // entered into `out` at its position: constants and frame0, not frame1. At an anchor
-  // the cursor starts there and its segment is written from it, as a refresh does.
-  // Throws vela::Error if a key cannot be read: every run's cursor is dropped then
-  // (a refresh starts them again at an anchor).
-  void decode_run(const simd::KernelTable& kernels, std::span<const Run> runs, RotationStore& out);
+  // flush() (a lane keeps its track until its run ends), and writes the values of each
+  // segment entered (not its frames) into `out`: a round's lanes together, as whole
+  // vectors, so entry e goes to lane order[e] of `out` (set here; `out` has room for
+  // every run's segments and simd::ChainCrossings::kLanes more). At an anchor the
+  // cursor starts there and its segment is written from it, as a refresh does. Throws
+  // vela::Error if a key cannot be read: every run's cursor is dropped then (a refresh
+  // starts them again at an anchor).
+  void decode_run(const simd::KernelTable& kernels, std::span<const Run> runs, RotationStore& out,
+                  uint32_t* order);
   // Forgets what is queued (after an error elsewhere: every cursor holds its key).
   void abandon() {
     pending_.clear();
@@ -108,7 +111,8 @@ class ChainCrossingBatch {
     const Run* run;
     uint32_t done;
   };
-  void step_runs(const simd::KernelTable& kernels, std::span<const Run> runs, RotationStore& out);
+  void step_runs(const simd::KernelTable& kernels, std::span<const Run> runs, RotationStore& out,
+                 uint32_t* order);
 
   std::vector<Pending> pending_;
   // Each lane's track and its steps left; null slots from the first idle lane on

@@ -71,23 +71,22 @@ inline void write_rotation(RotationStore& r, Codec codec, size_t j, const Rotati
   write_velocity(r, j, q, seg.axis, seg.speed);
 }
 
-// A velocity_chained key's constants straight from its cursor, as velocity_segment
-// would build them, and its frame0 (not its frame1).
-inline void write_chained_constants(RotationStore& r, size_t j, const codec::TrackView& view,
-                                    const codec::RotationChainCursor& c) {
-  const uint32_t frame0 = view.frames[c.key], frame1 = view.frames[c.key + 1];
-  r.frame0[j] = stream_frame(frame0);
+// A velocity_chained key's values straight from its cursor, as velocity_segment would
+// build them (its frames not written).
+inline void write_chained_values(RotationStore& r, size_t j, const codec::TrackView& view,
+                                 const codec::RotationChainCursor& c) {
   Vec3d axis;
   double angle = 0;
   c.axis_angle(axis, angle);
-  write_velocity(r, j, c.pose, axis, codec::segment_speed(angle, frame0, frame1));
+  write_velocity(r, j, c.pose, axis, codec::segment_speed(angle, view.frames[c.key], view.frames[c.key + 1]));
 }
 
-// The same, with its frame1.
+// The same with its frames.
 inline void write_chained_rotation(RotationStore& r, size_t j, const codec::TrackView& view,
                                    const codec::RotationChainCursor& c) {
-  write_chained_constants(r, j, view, c);
+  r.frame0[j] = stream_frame(view.frames[c.key]);
   r.frame1[j] = stream_frame(view.frames[c.key + 1]);
+  write_chained_values(r, j, view, c);
 }
 
 // A translation or scale segment: value, velocity, frame0, frame1.
