@@ -23,6 +23,8 @@
 #include "same_poses.h"
 #include "vela/compress.h"
 #include "vela/readers.h"
+#include "vela/seek_index.h"
+#include "vela/synthetic.h"
 
 namespace vela {
 namespace {
@@ -143,14 +145,33 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
   }
 }
 
+// `joints` joints of synthetic motion at `sample_rate`, compressed with `codec`
+// (velocity_chained: an anchor every `anchor_keys` keys).
+CompressedClip synthetic_clip(Codec codec, double sample_rate, uint32_t anchor_keys = 64) {
+  SyntheticClipSettings synth;
+  synth.joints = 17;
+  synth.samples = uint32_t(8 * sample_rate);
+  synth.sample_rate = sample_rate;
+  synth.seed = 11;
+  CompressSettings settings;
+  settings.codec = codec;
+  settings.variant = default_variant(codec);
+  settings.error = 0.05;
+  settings.anchor_keys = anchor_keys;
+  return compress(make_synthetic_clip(synth), settings).clip;
+}
+
 // Forward playback with hitches (a few frames at once), short jumps back and another
 // context sampled in between: a velocity_chained context leaves its queue with its
 // cursors ahead of its lanes, and starts again only once each is back at its lane's key.
-void expect_interrupted_playback_searched(const CompressedClip& clip, const std::string& what) {
+// The stepping context has `index`, if any (the searched one none: the same bits).
+void expect_interrupted_playback_searched(const CompressedClip& clip, const std::string& what,
+                                          const SeekIndex* index = nullptr) {
   for (const Isa isa : kIsas) {
     if (!isa_supported(isa)) continue;
     const std::string where = what + " " + isa_name(isa);
-    Context forward(clip, clip.variant, isa), searched(clip, clip.variant, isa), other(clip, clip.variant, isa);
+    Context forward(clip, clip.variant, isa, index), searched(clip, clip.variant, isa),
+        other(clip, clip.variant, isa);
     std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
     double t = 0;
     for (int i = 0; t < clip.duration(); ++i) {
@@ -160,6 +181,7 @@ void expect_interrupted_playback_searched(const CompressedClip& clip, const std:
       testing::sample_searched_elsewhere(searched, t, b);
       ASSERT_TRUE(same_bits(a, b)) << where << " t=" << t;
       ASSERT_TRUE(same_lanes(forward.state(), searched.state())) << where << " t=" << t;
+      ASSERT_TRUE(testing::windows_match_lanes(forward.state(), searched.state())) << where << " t=" << t;
     }
     EXPECT_GT(steps_of(forward.state()), 0u) << where;
   }
@@ -177,6 +199,55 @@ TEST(AheadSteps, InterruptedChainedPlaybackPlaysTheSearchedBitsOnARealClip) {
   settings.variant = default_variant(settings.codec);
   expect_interrupted_playback_searched(
       compress(read_clip(testing::data_dir() + "/acl/13_07.acl.sjson"), settings).clip, "13_07");
+}
+
+// A chain run meets an anchor every 16 keys (runs are ~8 keys: at their start and in
+// their middle), where its cursor starts again, as a refresh's does; with a SeekIndex too.
+TEST(AheadSteps, ChainedRunsEnterAnchorsAsARefreshDoes) {
+  const CompressedClip clip = synthetic_clip(Codec::velocity_chained, 30, 16);
+  size_t anchors = 0, keys = 0;
+  for (const TrackHeader& h : clip.rotations)
+    if (h.kind == TrackKind::animated) keys += h.num_keys;
+  for (uint32_t j = 0; j < clip.num_joints(); ++j)
+    anchors += codec::track_view(clip, codec::TrackType::rotation, j).anchors.size();
+  ASSERT_GE(anchors * 20, keys);  // (an anchor at most every 20 keys)
+  EXPECT_GT(steps_playing(clip, "anchors every 16 keys"), 0u);
+  expect_interrupted_playback_searched(clip, "anchors every 16 keys");
+  const SeekIndex index(clip, 4);
+  expect_interrupted_playback_searched(clip, "anchors every 16 keys, a SeekIndex", &index);
+}
+
+// At 120 Hz played at 60 Hz a step enters two frames' segments.
+TEST(AheadSteps, PlayTheBitsOfSearchedLanesAt120Hz) {
+  for (const Codec codec : {Codec::keyframe, Codec::velocity_chained}) {
+    const CompressedClip clip = synthetic_clip(codec, 120);
+    const std::string what = std::string("120 Hz ") + codec_name(codec);
+    ASSERT_LE(2 * segments_per_frame(clip), 24.0) << what;  // (within the steps decoded ahead)
+    EXPECT_GT(steps_playing(clip, what), 0u) << what;
+  }
+}
+
+// A context stepping alone goes on stepping once another is sampled in between only if
+// velocity_chained (whose cursors leaving the queue would leave ahead); the others leave
+// their queue, as a crowd's contexts never start one.
+TEST(AheadSteps, AQueueGoesOnInACrowdOnlyForChainedClips) {
+  for (const Codec codec : {Codec::keyframe, Codec::velocity_chained}) {
+    const CompressedClip& clip = testing::compressed_synthetic(codec, 17, 240);
+    Context alone(clip), other(clip);
+    std::vector<Transformf> pose(clip.num_joints());
+    double t = 0;
+    for (; t < 0.4 * clip.duration(); t += 1.0 / 60) sample(alone, t, pose);
+    const uint64_t before = steps_of(alone.state());
+    ASSERT_GT(before, 0u) << codec_name(codec);
+    for (; t < 0.8 * clip.duration(); t += 1.0 / 60) {
+      sample(other, t, pose);
+      sample(alone, t, pose);
+    }
+    if (codec == Codec::velocity_chained)
+      EXPECT_GT(steps_of(alone.state()), before + 10) << codec_name(codec);
+    else
+      EXPECT_EQ(steps_of(alone.state()), before) << codec_name(codec);
+  }
 }
 
 // Contexts sampled in turn on one thread (a crowd) decode nothing ahead: each one's

@@ -24,7 +24,6 @@
 namespace vela {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse2, Isa::sse41, Isa::avx2, Isa::avx512};
 constexpr size_t kLanes = simd::ChainCrossings::kLanes;
 

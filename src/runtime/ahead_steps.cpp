@@ -47,17 +47,18 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
     : lanes_(lanes) {
   const bool chained = codec == Codec::velocity_chained && chains;
   if (chained) chains_ = chains;
-  // (A chain step writes the velocity codec's streams: a, b, c and rate.)
-  const std::vector<uint8_t> streams = KeyBatch<Segment>::written_streams(chained ? Codec::velocity : codec);
+  const std::vector<uint8_t> streams =
+      chained ? ChainCrossingBatch::written_streams() : KeyBatch<Segment>::written_streams(codec);
   const size_t n = streams.size();
-  usable_ = (n == 6 || n == 9 || n == 12) && num_samples >= 2;  // (what step() unrolls)
+  usable_ = (chained ? n == 12 : n == 6 || n == 9 || n == 12) && num_samples >= 2;  // (what step() unrolls)
   if (usable_) std::copy(streams.begin(), streams.end(), stream_index_);
   streams_ = streams.size();
   size_t segments = 0;
   track_of_joint_.resize(views.size());
   for (size_t j = 0; j < views.size(); ++j) {
     if (views[j].header.kind != TrackKind::animated) continue;  // (never stale: its lane is written once)
-    const bool decoded = chained ? chained_animated(views[j]) && caches[j].chain : caches[j].batch_track != kNotBatched;
+    const bool decoded =
+        chained ? chained_animated(views[j]) && caches[j].chain : caches[j].batch_track != kNotBatched;
     if (!decoded || views[j].frames.size() < 2) usable_ = false;
     if constexpr (std::is_same_v<Segment, RotationSegment>)
       if (chained) slots_.push_back(caches[j].chain);
@@ -77,24 +78,22 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
 // (Once, at the first step decoded ahead: a context that only seeks keeps no queue.)
 template <class Segment>
 void AheadSteps<Segment>::allocate() {
-  size_t capacity = 0, run_room = 0;
+  size_t capacity = 0;
   std::vector<uint32_t> run_base(chains_ ? tracks_.size() : 0), run_count(run_base.size());
   for (size_t i = 0; i < tracks_.size(); ++i) {
     const size_t most = most_begun_within(tracks_[i].view->frames, horizon_frames_);
+    if (chains_) run_base[i] = uint32_t(capacity);  // (its room: the most it begins in one refill)
     capacity += most;
-    if (chains_) run_base[i] = uint32_t(run_room);
-    run_room += most + 1;  // (the most it begins in one refill, and the scan's write one on)
   }
-  std::vector<uint32_t> run_entries(chains_ ? run_room : 0), order(chains_ ? capacity : 0);
+  std::vector<uint32_t> run_entries(chains_ ? capacity : 0), order(chains_ ? capacity : 0);
   capacity = (capacity + simd::kKeyLanes - 1) / simd::kKeyLanes * simd::kKeyLanes;  // (decode_run's room)
-  // The streams decode_run writes (the others stay null): those a step copies, and
-  // frame0; and room past the capacity for what the refill's scan writes one entry on
-  // and a chain run's last round writes as a whole vector.
-  const size_t room = capacity + simd::ChainCrossings::kLanes;
+  // The streams decode_run writes (the others stay null): those a step copies (a chain
+  // run's last round writes a whole vector past its count), and frame0.
+  const size_t room = capacity + (chains_ ? simd::ChainCrossings::kLanes : 0);
   const size_t stream_bytes = room * sizeof(float), bytes = stream_bytes * (streams_ + 1);
   AlignedBytes pool = allocate_aligned(bytes);
   std::memset(pool.get(), 0, bytes);
-  std::vector<uint32_t> joints(room), batch_tracks(room), keys(room);
+  std::vector<uint32_t> joints(capacity), batch_tracks(capacity), keys(capacity);
   std::vector<uint32_t> next_key(tracks_.size()), next_frame(tracks_.size());
   runs_.reserve(chains_ ? tracks_.size() : 0);
   Store queue{};
@@ -122,77 +121,89 @@ void AheadSteps<Segment>::allocate() {
   capacity_ = capacity;
 }
 
-// A chained track's cursor is at its lane's key after any refresh of that lane (the
-// cache's segment is not kept for it); not if its cursor was left ahead when the queue
-// was left (disarm()) and its lane was not refreshed since.
+// A chained track's cursor is at its lane's key after any refresh of that lane (its
+// cache's segment is not kept); not if the cursor was left ahead when the queue was left
+// (disarm()) and the lane was not refreshed since. (None is behind its lane.)
 template <class Segment>
-uint32_t AheadSteps<Segment>::lane_key(size_t i, const std::vector<Cache>& caches) const {
-  const Track& t = tracks_[i];
-  if (!chains_) return caches[t.joint].segment.key;
-  const std::optional<codec::RotationChainCursor>& cursor = *slots_[i];
-  const bool at_lane = cursor && int64_t(t.view->frames[cursor->key]) == int64_t(lanes_.frame0[t.joint]);
-  return at_lane ? cursor->key : kNoStart;
+bool AheadSteps<Segment>::cursors_at_lanes() const {
+  for (size_t i = 0; i < tracks_.size(); ++i) {
+    const std::optional<codec::RotationChainCursor>& cursor = *slots_[i];
+    const Track& t = tracks_[i];
+    if (!cursor || int64_t(t.view->frames[cursor->key]) != int64_t(lanes_.frame0[t.joint])) return false;
+  }
+  return true;
 }
 
 // The lanes are fresh for [fresh.from, fresh.until): each track's next segment begins
 // at its lane's frame1, at or after fresh.until, so every segment begun before then is
-// in the lanes.
+// in the lanes (those of a chained track's cursor: cursors_at_lanes()).
 template <class Segment>
-bool AheadSteps<Segment>::arm(const FreshFrames& fresh, const std::vector<Cache>& caches) {
+void AheadSteps<Segment>::arm(const FreshFrames& fresh, const std::vector<Cache>& caches) {
   for (size_t i = 0; i < tracks_.size(); ++i) {
-    const uint32_t key = lane_key(i, caches);
-    if (key == kNoStart) return false;
-    next_key_[i] = key + 1;
+    next_key_[i] = (chains_ ? (*slots_[i])->key : caches[tracks_[i].joint].segment.key) + 1;
     next_frame_[i] = segment_start(tracks_[i], next_key_[i]);
   }
   horizon_ = uint32_t(fresh.until) - 1;
   next_ = count_ = 0;
   refill_frames_ = 1;  // (a seek followed by a few forward frames decodes little it does not play)
   armed_ = true;
-  return true;
 }
 
 // Queues, frame after frame, every segment begun in the next refill_frames_ frames from
 // the first that begins one, and decodes them. (Each frame checks every track's next
-// segment: at most kMaxHorizonFrames such checks a track a refill, each writing its
-// entry whether the track begins a segment there or not, so that none waits on a
-// branch.)
+// segment, a load and a compare: at most kMaxHorizonFrames such checks a track a refill.
+// Written without the branch, each check storing its entry whether taken or not, the
+// scan measured slower: more instructions for as many mispredictions.)
 template <class Segment>
 void AheadSteps<Segment>::refill(KeyBatch<Segment>& batch, const simd::KernelTable& kernels) {
+  const uint32_t* const next_frame = next_frame_.data();
+  next_ = count_ = 0;
+  const uint32_t base =
+      *std::min_element(next_frame, next_frame + tracks_.size());  // (no frame before it begins one)
+  if (base == kNoStart) return void(horizon_ = last_start_);       // (every track in its last segment)
+  const uint32_t end = base + refill_frames_;                      // frames [base, end)
+  const uint32_t p = chains_ ? queue_frames<true>(base, end) : queue_frames<false>(base, end);
+  count_ = p;
+  horizon_ = end - 1;
+  refill_frames_ = std::min(2 * refill_frames_, horizon_frames_);
+  if (chains_) return decode_chained(kernels);  // (throws if a key cannot be read)
+  batch.decode_run(kernels, batch_tracks_.data(), keys_.data(), p, queue_);
+}
+
+// refill()'s scan of frames [base, end): each segment begun there, frame after frame, its
+// joint and key (and its batch track for a KeyBatch; for a chain run its frame0, and its
+// entry in its track's room of run_entries_, from run_base_[i]). Returns how many.
+template <class Segment>
+template <bool kChained>
+uint32_t AheadSteps<Segment>::queue_frames(uint32_t base, uint32_t end) {
   // (Locals: the stores below could otherwise alias, and reload, every one of them.)
   uint32_t* const next_key = next_key_.data();
   uint32_t* const next_frame = next_frame_.data();
   uint32_t *const joints = joints_.data(), *const batch_tracks = batch_tracks_.data(),
                   *const keys = keys_.data();
-  int32_t* const frame0 = queue_.frame0;  // (decode_run writes it again for a KeyBatch)
-  const Track* const tracks = tracks_.data();
-  const uint32_t count = uint32_t(tracks_.size());
-  next_ = count_ = 0;
-  const uint32_t base = *std::min_element(next_frame, next_frame + count);  // (no frame before it begins one)
-  if (base == kNoStart) return void(horizon_ = last_start_);  // (every track in its last segment)
-  const uint32_t end = base + refill_frames_;                 // frames [base, end)
-  // A chain run's entries, each track's in its own room.
+  int32_t* const frame0 = queue_.frame0;
   uint32_t *const run_entries = run_entries_.data(), *const run_base = run_base_.data(),
                   *const run_count = run_count_.data();
-  if (chains_) std::fill(run_count_.begin(), run_count_.end(), 0u);
+  if (kChained) std::fill(run_count_.begin(), run_count_.end(), 0u);
+  const Track* const tracks = tracks_.data();
+  const uint32_t count = uint32_t(tracks_.size());
   uint32_t p = 0;
   for (uint32_t f = base; f < end; ++f) {
     for (uint32_t i = 0; i < count; ++i) {
       if (next_frame[i] != f) continue;
-      frame0[p] = int32_t(f);
       joints[p] = tracks[i].joint;
-      batch_tracks[p] = tracks[i].batch_track;
       keys[p] = next_key[i];
-      if (chains_) run_entries[run_base[i] + run_count[i]++] = p;
+      if constexpr (kChained) {
+        frame0[p] = int32_t(f);
+        run_entries[run_base[i] + run_count[i]++] = p;
+      } else {
+        batch_tracks[p] = tracks[i].batch_track;  // (KeyBatch::decode_run writes frame0)
+      }
       next_frame[i] = segment_start(tracks[i], ++next_key[i]);
       ++p;
     }
   }
-  count_ = p;
-  horizon_ = end - 1;
-  refill_frames_ = std::min(2 * refill_frames_, horizon_frames_);
-  if (chains_) return decode_chained(kernels);  // (throws if a key cannot be read)
-  batch.decode_run(kernels, batch_tracks, keys, p, queue_);
+  return p;
 }
 
 // The queue's segments, each track's cursor stepped through its own (a track's keys
@@ -230,7 +241,7 @@ void AheadSteps<Segment>::apply_through(int32_t frame, int32_t& from) {
 
 // Each track's last segment copied is the one before its first still queued (the
 // queue holds a track's segments in key order), else its last queued, or (none queued)
-// the one its cache held when the queue was armed.
+// the one its lane held when the queue was armed.
 template <class Segment>
 void AheadSteps<Segment>::write_back(std::vector<Cache>& caches) {
   std::vector<uint32_t>& stepped = next_key_;  // (no longer needed: reused)
@@ -250,15 +261,19 @@ void AheadSteps<Segment>::write_back(std::vector<Cache>& caches) {
 
 template <class Segment>
 bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
-                               const simd::KernelTable& kernels, int32_t frame, bool may_arm) {
-  if (!usable_ || !(fresh.from < fresh.until) || (!armed_ && !(may_arm && forward_before_))) return false;
+                               const simd::KernelTable& kernels, int32_t frame, bool hot) {
+  // (Stepping goes on in a hot context, or a chained one, whose cursors would be left
+  // ahead; it starts at a hot context's second forward step in a row.)
+  const bool goes_on = armed_ && (hot || chains_), starts = !armed_ && hot && forward_before_;
+  if (!usable_ || !(fresh.from < fresh.until) || !(goes_on || starts)) return false;
   // (The frames since the channel's latest segment start, fresh.from: at 60 Hz, 1 of a
   // 24 Hz clip, 2 of a 120 Hz one; more after a pause, which only costs a refresh, but
   // for velocity_chained one that leaves the queue is costlier: its cursors stand ahead.)
   const bool large = segments_per_frame_ * double(frame - fresh.from) > kMostSegmentsAStep;
   if (large && !(armed_ && chains_)) return false;
+  if (starts && chains_ && !cursors_at_lanes()) return false;
   if (capacity_ == 0) allocate();
-  if (!armed_ && !arm(fresh, caches)) return false;
+  if (starts) arm(fresh, caches);
   int32_t from = fresh.from;
   try {
     const auto step_through = [&](auto streams, auto ordered) {

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <array>
-#include <cstring>
 
 #include "codec/chain_math.h"
 #include "codec/grid_blocks.h"
+#include "runtime/lane_outputs.h"
 #include "runtime/lane_writers.h"
 
 namespace vela::runtime {
@@ -20,27 +20,9 @@ thread_local simd::ChainCrossings chain_lanes{};
 // Lane l's segment, as the scalar write_chained_rotation would write it.
 void write_segment(const simd::ChainCrossings& lanes, size_t l, const codec::TrackView& view, uint32_t key,
                    size_t joint, RotationStore& out) {
-  for (int i = 0; i < 4; ++i) {
-    out.a[i][joint] = lanes.a[i][l];
-    out.b[i][joint] = lanes.b[i][l];
-  }
-  for (int i = 0; i < 3; ++i) out.c[i][joint] = lanes.c[i][l];
-  out.rate[joint] = lanes.rate[l];
+  write(lanes, l, joint, out);
   out.frame0[joint] = stream_frame(view.frames[key]);
   out.frame1[joint] = stream_frame(view.frames[key + 1]);
-}
-
-// Every lane's values into lanes [at, at + kLanes) of `out`, as whole vectors.
-void write_round(const simd::ChainCrossings& lanes, size_t at, RotationStore& out) {
-  const auto copy = [&](float* to, const float* from) {
-    std::memcpy(to + at, from, simd::ChainCrossings::kLanes * sizeof(float));
-  };
-  for (int i = 0; i < 4; ++i) {
-    copy(out.a[i], lanes.a[i]);
-    copy(out.b[i], lanes.b[i]);
-  }
-  for (int i = 0; i < 3; ++i) copy(out.c[i], lanes.c[i]);
-  copy(out.rate, lanes.rate);
 }
 
 // Lane l takes cursor c's pose and velocity.
@@ -194,6 +176,10 @@ void ChainCrossingBatch::abandon_after(simd::ChainCrossings& lanes, size_t faile
   abandon();
 }
 
+std::vector<uint8_t> ChainCrossingBatch::written_streams() {
+  return streams_written<RotationStore>(chain_lanes);
+}
+
 void ChainCrossingBatch::decode_run(const simd::KernelTable& kernels, std::span<const Run> runs,
                                     RotationStore& out, uint32_t* order) {
   try {
@@ -237,7 +223,7 @@ void ChainCrossingBatch::step_runs(const simd::KernelTable& kernels, std::span<c
     // The round's values go to [at, at + busy) (the lanes past them are overwritten by
     // what follows). A lane whose run ends or reaches an anchor hands its pose back to
     // the cursor, goes on from the anchor or takes the next run, or is packed away.
-    write_round(lanes, at, out);
+    write_run(lanes, at, out);
     const uint32_t round = at;
     at += uint32_t(busy);
     size_t kept = 0;

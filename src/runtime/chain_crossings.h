@@ -9,7 +9,9 @@
 // the other. A track keeps its lane from its first step to its last (its pose is the
 // kernel's output and next input, nothing is copied in between), then the next
 // queued track takes the lane; the entered segment's constants are computed only in
-// rounds where some track takes its last step (in a seek, a few of them).
+// rounds where some track takes its last step (in a seek, a few of them). Decoding
+// ahead (decode_run, for runtime/ahead_steps.h), every step's segment is kept: each
+// round computes them all and stores them as whole vectors.
 #pragma once
 
 #include <array>
@@ -63,6 +65,9 @@ class ChainCrossingBatch {
   // starts them again at an anchor).
   void decode_run(const simd::KernelTable& kernels, std::span<const Run> runs, RotationStore& out,
                   uint32_t* order);
+  // The streams decode_run() writes, as indices into runtime::lane_streams() of a
+  // RotationStore.
+  static std::vector<uint8_t> written_streams();
   // Forgets what is queued (after an error elsewhere: every cursor holds its key).
   void abandon() {
     pending_.clear();

@@ -378,19 +378,18 @@ void Context::State::refresh_stale(uint32_t lookup_frame) {
     write_rotation(rotation, clip->codec, j, cache.segment);
   };
   // Fresh, or stepped forward from the segments decoded ahead; else (disarming them) refreshed.
-  // Only a context refreshed twice in a row on this thread starts decoding ahead: in a
+  // Only a context refreshed twice in a row on this thread ("hot") decodes ahead: in a
   // crowd (decoding contexts sampled in turn; table contexts do not count) a queue is out
   // of the cache by its next step, and its reads cost more than they spare (1000
-  // instances, bench_crowd.cpp: 22–38 % slower). One stepping already goes on when
-  // another was sampled in between: leaving the queue would leave velocity_chained's
-  // cursors ahead of its lanes.
+  // instances, bench_crowd.cpp: 22–38 % slower). (A velocity_chained one stepping already
+  // goes on: leaving the queue would leave its cursors ahead of its lanes.)
   static thread_local const State* last_refreshed = nullptr;
   const bool hot = std::exchange(last_refreshed, this) == this;
   const auto fresh_or_stepped = [&](auto& ahead, FreshFrames& fresh, auto& caches, auto& batch) {
     if (fresh.contains(frame)) return true;
     const bool forward = stepping_forward(fresh, lookup_frame);
     if (forward && ahead.step(fresh, caches, batch, *kernels, frame, hot)) return true;
-    ahead.disarm(caches, forward);
+    ahead.disarm(caches, forward && hot);
     return false;
   };
   if (!fresh_or_stepped(*rotation_ahead, fresh_rotation, rotation_caches, *rotation_keys))
