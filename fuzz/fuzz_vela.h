@@ -4,7 +4,7 @@
 // Contract: deserialize_vela either throws vela::Error or returns a clip that
 // serializes again, loads back equal field by field, and samples (reference and
 // run-time paths, the latter with a SeekIndex and from a SegmentTable too, to the
-// same bits) without any
+// same bits, and playing forward) without any
 // error: a clip the loader accepts is a good clip.
 // Each input is tried twice: as is (almost always stopped by the checksum) and
 // with its declared size and checksum made right (a hostile file), so that
@@ -80,6 +80,20 @@ inline std::string check_vela_bytes(std::span<const uint8_t> bytes) {
       if (std::memcmp(pose.data(), tabled_pose.data(), pose.size() * sizeof(Transformf)) != 0)
         return "a context playing from a segment table samples other bits at " + std::to_string(fraction) +
                " of the clip";
+    }
+    // Forward at 60 Hz, each context alone (so that it decodes the next keys ahead:
+    // runtime/ahead_steps.h), against the table's bits.
+    constexpr int kForwardPoses = 12;
+    std::vector<Transformf> forward(kForwardPoses * clip.num_joints());
+    const double start = 0.3 * clip.duration();
+    for (int i = 0; i < kForwardPoses; ++i)
+      sample(context, start + i / 60.0, std::span(forward).subspan(i * clip.num_joints(), clip.num_joints()));
+    for (int i = 0; i < kForwardPoses; ++i) {
+      sample(tabled, start + i / 60.0, tabled_pose);
+      if (std::memcmp(forward.data() + i * clip.num_joints(), tabled_pose.data(),
+                      tabled_pose.size() * sizeof(Transformf)) != 0)
+        return "a context playing forward samples other bits than its segment table at pose " +
+               std::to_string(i);
     }
   } catch (const Error& e) {
     return std::string("accepted clip does not sample: ") + e.what();
