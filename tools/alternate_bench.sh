@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Runs vela_bench builds in turn, ROUNDS rounds of 5 repetitions each, and prints for
-# every benchmark the fastest CPU time of each build and the ratio last/first, so
-# that two builds are compared in one stretch of a shared machine's time.
+# every benchmark the fastest time of each build (CPU time; the crowd's, real time) and
+# the ratio last/first, so that two builds are compared in one stretch of a shared
+# machine's time.
 #
 #   tools/alternate_bench.sh FILTER ROUNDS BENCH_BINARY...
 #   tools/alternate_bench.sh '^playback/sequential_table/13_07/' 3 old/bench/vela_bench build/perf/bench/vela_bench
@@ -27,23 +28,33 @@ shift 2
 data=${VELA_DATA_DIR:-$(cd "$(dirname "$0")/.." && pwd)/../shared/data}
 out=$(mktemp -d)
 trap 'rm -rf "$out"' EXIT
-for _ in $(seq "$rounds"); do
+for round in $(seq "$rounds"); do
   i=0
   for bench in "$@"; do
+    # (JSON, not CSV: Google Benchmark's CSV reporter aborts when a later benchmark has a
+    # counter the first did not, as the crowd's and the playback ones do.)
     VELA_DATA_DIR=$data ${norandom[@]+"${norandom[@]}"} "$bench" --benchmark_filter="$filter" --benchmark_min_time=0.05 \
-      --benchmark_repetitions=5 --benchmark_format=csv 2>/dev/null |
-      grep -E '^"(playback|crowd)' | grep -v '_mean\|_median\|_stddev\|_cv' >>"$out/$i.csv" || true
+      --benchmark_repetitions=5 --benchmark_format=json >"$out/$i.$round.json" 2>/dev/null || true
     i=$((i + 1))
   done
 done
 python3 - "$out" "$#" <<'PY'
-import collections, csv, math, sys
+import collections, glob, json, math, sys
 folder, builds = sys.argv[1], int(sys.argv[2])
 fastest = []
 for b in range(builds):
     best = collections.defaultdict(lambda: math.inf)
-    for row in csv.reader(open(f"{folder}/{b}.csv")):
-        best[row[0]] = min(best[row[0]], float(row[3]))  # cpu_time, in the row's time unit
+    for path in sorted(glob.glob(f"{folder}/{b}.*.json")):
+        try:
+            runs = json.load(open(path))["benchmarks"]
+        except (ValueError, KeyError):
+            continue  # (a run that failed: its benchmarks are missing from this round)
+        for run in runs:
+            if run.get("run_type") == "aggregate":
+                continue
+            # The crowd's benchmarks time real time (UseRealTime), the others CPU time.
+            key = "real_time" if run["name"].endswith("/real_time") else "cpu_time"
+            best[run["name"]] = min(best[run["name"]], float(run[key]))  # in the run's time unit
     fastest.append(best)
 for name in fastest[0]:
     times = [f.get(name, math.nan) for f in fastest]
