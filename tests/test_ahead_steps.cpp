@@ -227,6 +227,24 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesAt120Hz) {
   }
 }
 
+// A velocity_chained clip's animated root translation is stepped too (its cursor walked
+// key after key into the queue), to the bits of a search.
+TEST(AheadSteps, StepChainedTranslations) {
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity_chained, 17, 240);
+  size_t animated = 0;
+  for (const TrackHeader& h : clip.translations) animated += h.kind == TrackKind::animated ? 1 : 0;
+  ASSERT_GT(animated, 0u);
+  Context context(clip), searched(clip);
+  std::vector<Transformf> a(clip.num_joints()), b(clip.num_joints());
+  for (double t = 0; t < clip.duration(); t += 1.0 / 60) {
+    sample(context, t, a);
+    testing::sample_searched_elsewhere(searched, t, b);
+    ASSERT_TRUE(same_bits(a, b)) << "t=" << t;
+    ASSERT_TRUE(same_lanes(context.state(), searched.state())) << "t=" << t;
+  }
+  EXPECT_GT(context.state().translation_ahead->steps(), 0u);
+}
+
 // A context stepping alone goes on stepping once another is sampled in between only if
 // velocity_chained (whose cursors leaving the queue would leave ahead); the others leave
 // their queue, as a crowd's contexts never start one.

@@ -45,12 +45,16 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
                                 const Store& lanes, Codec codec, uint32_t num_samples,
                                 ChainCrossingBatch* chains)
     : lanes_(lanes) {
-  const bool chained = codec == Codec::velocity_chained && chains;
-  if (chained) chains_ = chains;
-  const std::vector<uint8_t> streams =
-      chained ? ChainCrossingBatch::written_streams() : KeyBatch<Segment>::written_streams(codec);
+  constexpr bool kRotations = std::is_same_v<Segment, RotationSegment>;
+  chained_ = codec == Codec::velocity_chained && (chains || !kRotations);
+  if (kRotations && chained_) chains_ = chains;
+  // (A chained translation's or scale's segment goes to the streams a KeyBatch writes for
+  // a vector track, value and velocity, as write_vector writes it.)
+  const std::vector<uint8_t> streams = chains_    ? ChainCrossingBatch::written_streams()
+                                       : chained_ ? KeyBatch<Segment>::written_streams(Codec::keyframe)
+                                                  : KeyBatch<Segment>::written_streams(codec);
   const size_t n = streams.size();
-  usable_ = (chained ? n == 12 : n == 6 || n == 9 || n == 12) && num_samples >= 2;  // (what step() unrolls)
+  usable_ = (chains_ ? n == 12 : n == 6 || n == 9 || n == 12) && num_samples >= 2;  // (what step() unrolls)
   if (usable_) std::copy(streams.begin(), streams.end(), stream_index_);
   streams_ = streams.size();
   size_t segments = 0;
@@ -58,10 +62,9 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
   for (size_t j = 0; j < views.size(); ++j) {
     if (views[j].header.kind != TrackKind::animated) continue;  // (never stale: its lane is written once)
     const bool decoded =
-        chained ? chained_animated(views[j]) && caches[j].chain : caches[j].batch_track != kNotBatched;
+        chained_ ? chained_animated(views[j]) && caches[j].chain : caches[j].batch_track != kNotBatched;
     if (!decoded || views[j].frames.size() < 2) usable_ = false;
-    if constexpr (std::is_same_v<Segment, RotationSegment>)
-      if (chained) slots_.push_back(caches[j].chain);
+    if (chained_) slots_.push_back(caches[j].chain);
     track_of_joint_[j] = uint32_t(tracks_.size());
     tracks_.push_back({&views[j], uint32_t(j), caches[j].batch_track});
     segments += views[j].frames.size() - 1;
@@ -127,7 +130,7 @@ void AheadSteps<Segment>::allocate() {
 template <class Segment>
 bool AheadSteps<Segment>::cursors_at_lanes() const {
   for (size_t i = 0; i < tracks_.size(); ++i) {
-    const std::optional<codec::RotationChainCursor>& cursor = *slots_[i];
+    const auto& cursor = *slots_[i];
     const Track& t = tracks_[i];
     if (!cursor || int64_t(t.view->frames[cursor->key]) != int64_t(lanes_.frame0[t.joint])) return false;
   }
@@ -162,19 +165,23 @@ void AheadSteps<Segment>::refill(KeyBatch<Segment>& batch, const simd::KernelTab
       *std::min_element(next_frame, next_frame + tracks_.size());  // (no frame before it begins one)
   if (base == kNoStart) return void(horizon_ = last_start_);       // (every track in its last segment)
   const uint32_t end = base + refill_frames_;                      // frames [base, end)
-  const uint32_t p = chains_ ? queue_frames<true>(base, end) : queue_frames<false>(base, end);
+  const uint32_t p = chains_    ? queue_frames<true, true>(base, end)
+                     : chained_ ? queue_frames<true, false>(base, end)
+                                : queue_frames<false, false>(base, end);
   count_ = p;
   horizon_ = end - 1;
   refill_frames_ = std::min(2 * refill_frames_, horizon_frames_);
-  if (chains_) return decode_chained(kernels);  // (throws if a key cannot be read)
+  if (chains_) return decode_chained(kernels);  // (these throw if a key cannot be read)
+  if (chained_) return decode_chained_vectors();
   batch.decode_run(kernels, batch_tracks_.data(), keys_.data(), p, queue_);
 }
 
 // refill()'s scan of frames [base, end): each segment begun there, frame after frame, its
-// joint and key (and its batch track for a KeyBatch; for a chain run its frame0, and its
-// entry in its track's room of run_entries_, from run_base_[i]). Returns how many.
+// joint and key (and its batch track for a KeyBatch; for a chained track its frame0, and
+// for a chain run its entry in its track's room of run_entries_, from run_base_[i]).
+// Returns how many.
 template <class Segment>
-template <bool kChained>
+template <bool kChained, bool kRuns>
 uint32_t AheadSteps<Segment>::queue_frames(uint32_t base, uint32_t end) {
   // (Locals: the stores below could otherwise alias, and reload, every one of them.)
   uint32_t* const next_key = next_key_.data();
@@ -184,7 +191,7 @@ uint32_t AheadSteps<Segment>::queue_frames(uint32_t base, uint32_t end) {
   int32_t* const frame0 = queue_.frame0;
   uint32_t *const run_entries = run_entries_.data(), *const run_base = run_base_.data(),
                   *const run_count = run_count_.data();
-  if (kChained) std::fill(run_count_.begin(), run_count_.end(), 0u);
+  if (kRuns) std::fill(run_count_.begin(), run_count_.end(), 0u);
   const Track* const tracks = tracks_.data();
   const uint32_t count = uint32_t(tracks_.size());
   uint32_t p = 0;
@@ -195,7 +202,7 @@ uint32_t AheadSteps<Segment>::queue_frames(uint32_t base, uint32_t end) {
       keys[p] = next_key[i];
       if constexpr (kChained) {
         frame0[p] = int32_t(f);
-        run_entries[run_base[i] + run_count[i]++] = p;
+        if constexpr (kRuns) run_entries[run_base[i] + run_count[i]++] = p;
       } else {
         batch_tracks[p] = tracks[i].batch_track;  // (KeyBatch::decode_run writes frame0)
       }
@@ -211,12 +218,30 @@ uint32_t AheadSteps<Segment>::queue_frames(uint32_t base, uint32_t end) {
 // in round order (order_).
 template <class Segment>
 void AheadSteps<Segment>::decode_chained(const simd::KernelTable& kernels) {
-  runs_.clear();
-  for (size_t i = 0; i < tracks_.size(); ++i)
-    if (run_count_[i] > 0)
-      runs_.push_back({tracks_[i].view, slots_[i], run_entries_.data() + run_base_[i], run_count_[i]});
-  if constexpr (std::is_same_v<Segment, RotationSegment>)
+  if constexpr (std::is_same_v<Segment, RotationSegment>) {
+    runs_.clear();
+    for (size_t i = 0; i < tracks_.size(); ++i)
+      if (run_count_[i] > 0)
+        runs_.push_back({tracks_[i].view, slots_[i], run_entries_.data() + run_base_[i], run_count_[i]});
     chains_->decode_run(kernels, runs_, queue_, order_.data());
+  }
+}
+
+// The queue's segments of a chained translation or scale track, one after the other from
+// its cursor (a track's keys follow each other in the queue), as fetch_vector decodes
+// them, written as write_vector writes them.
+template <class Segment>
+void AheadSteps<Segment>::decode_chained_vectors() {
+  if constexpr (std::is_same_v<Segment, VectorSegment>) {
+    for (uint32_t p = 0; p < count_; ++p) {
+      const uint32_t i = track_of_joint_[joints_[p]];
+      const VectorSegment s = codec::chained_vector_segment(*tracks_[i].view, keys_[p], *slots_[i]);
+      for (int c = 0; c < 3; ++c) {
+        queue_.value[c][p] = float(s.value[c]);
+        queue_.velocity[c][p] = float(s.velocity[c]);
+      }
+    }
+  }
 }
 
 // Copies the queued segments begun up to `frame` into their lanes and frame0, one
@@ -264,13 +289,13 @@ bool AheadSteps<Segment>::step(FreshFrames& fresh, std::vector<Cache>& caches, K
                                const simd::KernelTable& kernels, int32_t frame, bool hot) {
   // (Stepping goes on in a hot context, or a chained one, whose cursors would be left
   // ahead; it starts at a hot context's second forward step in a row.)
-  const bool goes_on = armed_ && (hot || chains_), starts = !armed_ && hot && forward_before_;
+  const bool goes_on = armed_ && (hot || chained_), starts = !armed_ && hot && forward_before_;
   if (!usable_ || !(fresh.from < fresh.until) || !(goes_on || starts)) return false;
   // (The frames since the channel's latest segment start, fresh.from: at 60 Hz, 1 of a
   // 24 Hz clip, 2 of a 120 Hz one; more after a pause, which only costs a refresh, but
   // for velocity_chained one that leaves the queue is costlier: its cursors stand ahead.)
   const bool large = segments_per_frame_ * double(frame - fresh.from) > kMostSegmentsAStep;
-  if (large && !(armed_ && chains_)) return false;
+  if (large && !(armed_ && chained_)) return false;
   if (starts && chains_ && !cursors_at_lanes()) return false;
   if (capacity_ == 0) allocate();
   if (starts) arm(fresh, caches);

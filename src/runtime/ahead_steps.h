@@ -110,9 +110,10 @@ class AheadSteps {
   bool cursors_at_lanes() const;
   void arm(const FreshFrames& fresh, const std::vector<Cache>& caches);
   void refill(KeyBatch<Segment>& batch, const simd::KernelTable& kernels);
-  template <bool kChained>
+  template <bool kChained, bool kRuns>
   uint32_t queue_frames(uint32_t base, uint32_t end);
-  void decode_chained(const simd::KernelTable& kernels);  // (refill's, velocity_chained)
+  void decode_chained(const simd::KernelTable& kernels);  // (refill's, velocity_chained rotations)
+  void decode_chained_vectors();                          // (… and translations or scales)
   void write_back(std::vector<Cache>& caches);
   static constexpr uint32_t kNoStart = UINT32_MAX;
   // The frame segment `key` of `t` begins at, or kNoStart if it is not one (its last key).
@@ -124,12 +125,13 @@ class AheadSteps {
 
   std::vector<Track> tracks_;  // the channel's animated tracks
   bool usable_ = true;         // every animated track batched, or chained
-  // velocity_chained: the tracks' cursor slots, what a refill hands chains_ (each
-  // track's run: its entries in the queue, in its room of run_entries_ from
+  // velocity_chained: the tracks' cursor slots; for rotations, what a refill hands chains_
+  // (each track's run: its entries in the queue, in its room of run_entries_ from
   // run_base_[i], run_count_[i] of them), and where the values of each entry landed
   // (ChainCrossingBatch::decode_run).
+  bool chained_ = false;
   ChainCrossingBatch* chains_ = nullptr;
-  std::vector<std::optional<codec::RotationChainCursor>*> slots_;
+  std::vector<decltype(Cache::chain)> slots_;
   std::vector<ChainCrossingBatch::Run> runs_;
   std::vector<uint32_t> run_entries_, run_base_, run_count_, order_;
   uint32_t last_start_ = 0;        // the last frame a segment can begin at (num_samples − 2)
