@@ -276,7 +276,7 @@ void AheadSteps<Segment>::write_back(std::vector<Cache>& caches) {
     const Track& t = tracks_[i];
     const uint32_t key = stepped[i], frame0 = t.view->frames[key], frame1 = t.view->frames[key + 1];
     lanes_.frame1[t.joint] = stream_frame(frame1);
-    if (chains_) continue;  // (a chained track's cursor, not its cache, is searched from: it stays ahead)
+    if (chains_) continue;  // (a chained rotation's cursor, not its cache, is searched from)
     Segment& cached = caches[t.joint].segment;  // (all a later search reads of it, as KeyBatch::flush writes)
     cached.key = key;
     cached.frame0 = frame0;

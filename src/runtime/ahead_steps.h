@@ -21,11 +21,12 @@
 // again, as a seek does). Three limits keep it where it gains (each
 // measured: bench/HISTORY.md, "Keys decoded ahead"): it starts only in a context
 // refreshed twice in a row on its thread (runtime/context.cpp: in a crowd the queue would
-// be out of the cache by its next step; one stepping already goes on when another was
-// sampled in between), only at its second forward step in a row (a seek landing just
-// past the window would decode a refill for nothing), and only for steps that begin, on
-// average, at most a batch and a half of segments (larger ones fill their batches
-// already). A Context keeps the queue from the first step it decodes ahead on (room for
+// be out of the cache by its next step), only at its second forward step in a row (a
+// seek landing just past the window would decode a refill for nothing), and only for
+// steps that begin, on average, at most a batch and a half of segments (larger ones fill
+// their batches already); a velocity_chained queue, once stepping, goes on through the
+// last two (leaving it would leave its cursors ahead: bench/HISTORY.md, "Chained keys
+// decoded ahead"). A Context keeps the queue from the first step it decodes ahead on (room for
 // a refill of about 128 segments: bytes(), 5–10 KB for the rotations of 13_07 and 81_18
 // with the keyframe, velocity and expmap codecs, 10–12 KB with velocity_chained, 1.3 KB for
 // their root's translation).
@@ -79,7 +80,7 @@ class AheadSteps {
   bool step(FreshFrames& fresh, std::vector<Cache>& caches, KeyBatch<Segment>& batch,
             const simd::KernelTable& kernels, int32_t frame, bool hot);
   // Leaves the queue, if stepping from it: writes each stepped lane's frame1 and its
-  // cache's segment (not a chained track's: its cursor is searched from), then forgets
+  // cache's segment (not a chained rotation's: its cursor is searched from), then forgets
   // what is queued (the lanes are then refreshed another way, a hot forward step if
   // `forward`). The queue is armed only at the second forward step in a row: a seek that
   // lands a few frames past the window (random access, ~1 call in 56 on 13_07) decodes
