@@ -26,10 +26,11 @@
 // steps that begin, on average, at most a batch and a half of segments (larger ones fill
 // their batches already); a velocity_chained queue, once stepping, goes on when another
 // context was sampled in between and through steps of many segments (leaving it would
-// leave its cursors ahead: bench/HISTORY.md, "Chained keys decoded ahead"). A Context keeps the queue from the first step it decodes ahead on (room for
-// a refill of about 128 segments: bytes(), 5–10 KB for the rotations of 13_07 and 81_18
-// with the keyframe, velocity and expmap codecs, 10–12 KB with velocity_chained, 1.3 KB for
-// their root's translation).
+// leave its cursors ahead: bench/HISTORY.md, "Chained keys decoded ahead"). A Context
+// keeps the queue from the first step it decodes ahead on (room for a refill of about
+// 128 segments: bytes(), 5–10 KB for the rotations of 13_07 and 81_18 with the keyframe,
+// velocity and expmap codecs, 10–12 KB with velocity_chained, 1.3 KB for their root's
+// translation).
 #pragma once
 
 #include <cstddef>
