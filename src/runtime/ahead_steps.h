@@ -1,7 +1,8 @@
 // Internal: playing forward, a decoding Context's lanes stepped from segments decoded
 // ahead of time, for the codecs whose keys a KeyBatch decodes (keyframe, velocity,
-// expmap, and their translations and scales) and for velocity_chained rotations, whose
-// chain steps a ChainCrossingBatch takes (runtime/chain_crossings.h).
+// expmap, and their translations and scales) and for velocity_chained: its rotations'
+// chain steps a ChainCrossingBatch takes (runtime/chain_crossings.h), its translations
+// and scales walked from their cursors.
 //
 // Decoded when it comes, each key crossing costs a pass over the channel's lanes to
 // find it (find_stale, then frame_window), a key search, and a batch of the few lanes
@@ -58,7 +59,8 @@ class AheadSteps {
   // `caches` (their batch numbers and cursor slots are read here) and whose lanes are
   // `lanes` (their memory must outlive this), in a clip of `num_samples` frames and
   // `codec`; `chains` steps the rotations of a velocity_chained clip (null for the
-  // other channels: a chained translation or scale is not decoded ahead).
+  // other channels: a chained translation or scale is walked from its cursor,
+  // decode_chained_vectors).
   AheadSteps(const std::vector<codec::TrackView>& views, const std::vector<Cache>& caches, const Store& lanes,
              Codec codec, uint32_t num_samples, ChainCrossingBatch* chains = nullptr);
 
