@@ -145,7 +145,7 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
   }
 }
 
-// `joints` joints of synthetic motion at `sample_rate`, compressed with `codec`
+// 17 joints of synthetic motion, 8 s at `sample_rate`, compressed with `codec`
 // (velocity_chained: an anchor every `anchor_keys` keys).
 CompressedClip synthetic_clip(Codec codec, double sample_rate, uint32_t anchor_keys = 64) {
   SyntheticClipSettings synth;
@@ -246,7 +246,7 @@ TEST(AheadSteps, StepChainedTranslations) {
 }
 
 // A context stepping alone goes on stepping once another is sampled in between only if
-// velocity_chained (whose cursors leaving the queue would leave ahead); the others leave
+// velocity_chained (leaving the queue would leave its cursors ahead); the others leave
 // their queue, as a crowd's contexts never start one.
 TEST(AheadSteps, AQueueGoesOnInACrowdOnlyForChainedClips) {
   for (const Codec codec : {Codec::keyframe, Codec::velocity_chained}) {
