@@ -24,7 +24,6 @@
 #include "vela/compress.h"
 #include "vela/readers.h"
 #include "vela/seek_index.h"
-#include "vela/synthetic.h"
 
 namespace vela {
 namespace {
@@ -145,22 +144,6 @@ TEST(AheadSteps, PlayTheBitsOfSearchedLanesWithEveryCodecAndIsa) {
   }
 }
 
-// 17 joints of synthetic motion, 8 s at `sample_rate`, compressed with `codec`
-// (velocity_chained: an anchor every `anchor_keys` keys).
-CompressedClip synthetic_clip(Codec codec, double sample_rate, uint32_t anchor_keys = 64) {
-  SyntheticClipSettings synth;
-  synth.joints = 17;
-  synth.samples = uint32_t(8 * sample_rate);
-  synth.sample_rate = sample_rate;
-  synth.seed = 11;
-  CompressSettings settings;
-  settings.codec = codec;
-  settings.variant = default_variant(codec);
-  settings.error = 0.05;
-  settings.anchor_keys = anchor_keys;
-  return compress(make_synthetic_clip(synth), settings).clip;
-}
-
 // Forward playback with hitches (a few frames at once), short jumps back and another
 // context sampled in between: a velocity_chained context leaves its queue with its
 // cursors ahead of its lanes, and starts again only once each is back at its lane's key.
@@ -204,7 +187,7 @@ TEST(AheadSteps, InterruptedChainedPlaybackPlaysTheSearchedBitsOnARealClip) {
 // A chain run meets an anchor every 16 keys (runs are ~8 keys: at their start and in
 // their middle), where its cursor starts again, as a refresh's does; with a SeekIndex too.
 TEST(AheadSteps, ChainedRunsEnterAnchorsAsARefreshDoes) {
-  const CompressedClip clip = synthetic_clip(Codec::velocity_chained, 30, 16);
+  const CompressedClip& clip = testing::compressed_synthetic(Codec::velocity_chained, 17, 240, 30, 16);
   size_t anchors = 0, keys = 0;
   for (const TrackHeader& h : clip.rotations)
     if (h.kind == TrackKind::animated) keys += h.num_keys;
@@ -220,7 +203,7 @@ TEST(AheadSteps, ChainedRunsEnterAnchorsAsARefreshDoes) {
 // At 120 Hz played at 60 Hz a step enters two frames' segments.
 TEST(AheadSteps, PlayTheBitsOfSearchedLanesAt120Hz) {
   for (const Codec codec : {Codec::keyframe, Codec::velocity_chained}) {
-    const CompressedClip clip = synthetic_clip(codec, 120);
+    const CompressedClip& clip = testing::compressed_synthetic(codec, 17, 960, 120);
     const std::string what = std::string("120 Hz ") + codec_name(codec);
     ASSERT_LE(2 * segments_per_frame(clip), 24.0) << what;  // (within the steps decoded ahead)
     EXPECT_GT(steps_playing(clip, what), 0u) << what;

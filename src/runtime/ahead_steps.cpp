@@ -48,11 +48,8 @@ AheadSteps<Segment>::AheadSteps(const std::vector<codec::TrackView>& views, cons
   constexpr bool kRotations = std::is_same_v<Segment, RotationSegment>;
   chained_ = codec == Codec::velocity_chained && (chains || !kRotations);
   if (kRotations && chained_) chains_ = chains;
-  // (A chained translation's or scale's segment goes to the streams a KeyBatch writes for
-  // a vector track, value and velocity, as write_vector writes it.)
-  const std::vector<uint8_t> streams = chains_    ? ChainCrossingBatch::written_streams()
-                                       : chained_ ? KeyBatch<Segment>::written_streams(Codec::keyframe)
-                                                  : KeyBatch<Segment>::written_streams(codec);
+  const std::vector<uint8_t> streams =
+      chains_ ? ChainCrossingBatch::written_streams() : KeyBatch<Segment>::written_streams(codec);
   const size_t n = streams.size();
   usable_ = (chains_ ? n == 12 : n == 6 || n == 9 || n == 12) && num_samples >= 2;  // (what step() unrolls)
   if (usable_) std::copy(streams.begin(), streams.end(), stream_index_);

@@ -190,11 +190,12 @@ bool KeyBatch<Segment>::takes(const codec::TrackView& view) {
 
 template <class Segment>
 std::vector<uint8_t> KeyBatch<Segment>::written_streams(Codec codec) {
-  if (codec == Codec::velocity_chained) return {};
   if constexpr (std::is_same_v<Segment, VectorSegment>) {
-    return streams_written<VectorStore>(thread_lanes<simd::VectorKeys>());
+    return streams_written<VectorStore>(thread_lanes<simd::VectorKeys>());  // (every codec's)
   } else {
     switch (codec) {
+      case Codec::velocity_chained:
+        return {};
       case Codec::keyframe:
         return streams_written<RotationStore>(thread_lanes<simd::KeyframeKeys>());
       case Codec::velocity:

@@ -52,7 +52,8 @@ class KeyBatch {
   void flush(const simd::KernelTable& kernels, Store& out);
   // The streams flush() and decode_run() write for a track of `codec` but the frames,
   // as indices into runtime::lane_streams() (runtime/segment_table_rows.h) of a Store;
-  // none for velocity_chained.
+  // none for velocity_chained rotations. (A translation or scale track's lanes take its
+  // value and velocity whatever its codec, as write_vector writes them.)
   static std::vector<uint8_t> written_streams(Codec codec);
   // Decodes, as flush() would, the segments at keys[i] of prepared tracks[i] (i <
   // count) into lanes [0, count) of `out` one after the other (the queue of
